@@ -1,0 +1,45 @@
+# asbuilt_module(NAME dir DEPS ...)
+#
+# A core module is one folder: its *.cpp files (except *_test.cpp and
+# *_fuzz.cpp) form the static library asbuilt_<name>; its *_test.cpp files
+# form one GoogleTest executable asbuilt_<name>_tests, registered with ctest
+# test by test. New files are picked up on the next build (CONFIGURE_DEPENDS),
+# so adding a concept never means editing a shared list.
+
+function(asbuilt_warnings target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    if(ASBUILT_WERROR)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  endif()
+endfunction()
+
+function(asbuilt_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  file(GLOB all_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+  set(lib_sources "")
+  set(test_sources "")
+  foreach(src IN LISTS all_sources)
+    if(src MATCHES "_test\\.cpp$")
+      list(APPEND test_sources "${src}")
+    elseif(NOT src MATCHES "_fuzz\\.cpp$")
+      list(APPEND lib_sources "${src}")
+    endif()
+  endforeach()
+
+  set(lib asbuilt_${name})
+  add_library(${lib} STATIC ${lib_sources})
+  add_library(asbuilt::${name} ALIAS ${lib})
+  target_include_directories(${lib} PUBLIC "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${lib} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  asbuilt_warnings(${lib})
+
+  if(ASBUILT_BUILD_TESTS AND test_sources)
+    set(tests ${lib}_tests)
+    add_executable(${tests} ${test_sources})
+    target_link_libraries(${tests} PRIVATE ${lib} ${ARG_TEST_DEPS} asbuilt_test_support GTest::gtest_main GTest::gmock)
+    asbuilt_warnings(${tests})
+    gtest_discover_tests(${tests} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  endif()
+endfunction()

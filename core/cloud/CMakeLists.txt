@@ -1,0 +1,1 @@
+asbuilt_module(cloud DEPS asbuilt::common Eigen3::Eigen)

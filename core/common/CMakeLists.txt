@@ -1,0 +1,1 @@
+asbuilt_module(common DEPS spdlog::spdlog Threads::Threads)

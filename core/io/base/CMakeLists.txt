@@ -1,0 +1,1 @@
+asbuilt_module(io_base DEPS asbuilt::cloud)

@@ -1,0 +1,5 @@
+# Shared test helpers (temporary folders, the optional real-data folder).
+add_library(asbuilt_test_support STATIC support/test_support.cpp)
+target_include_directories(asbuilt_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(asbuilt_test_support PUBLIC GTest::gtest)
+asbuilt_warnings(asbuilt_test_support)
