@@ -4,7 +4,8 @@
 # *_fuzz.cpp) form the static library asbuilt_<name>; its *_test.cpp files
 # form one GoogleTest executable asbuilt_<name>_tests, registered with ctest
 # test by test. New files are picked up on the next build (CONFIGURE_DEPENDS),
-# so adding a concept never means editing a shared list.
+# so adding a concept never means editing a shared list. Each *_fuzz.cpp
+# becomes a libFuzzer binary fuzz_<stem> when ASBUILT_BUILD_FUZZERS is on.
 
 function(asbuilt_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -20,10 +21,13 @@ function(asbuilt_module name)
   file(GLOB all_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
   set(lib_sources "")
   set(test_sources "")
+  set(fuzz_sources "")
   foreach(src IN LISTS all_sources)
     if(src MATCHES "_test\\.cpp$")
       list(APPEND test_sources "${src}")
-    elseif(NOT src MATCHES "_fuzz\\.cpp$")
+    elseif(src MATCHES "_fuzz\\.cpp$")
+      list(APPEND fuzz_sources "${src}")
+    else()
       list(APPEND lib_sources "${src}")
     endif()
   endforeach()
@@ -41,5 +45,17 @@ function(asbuilt_module name)
     target_link_libraries(${tests} PRIVATE ${lib} ${ARG_TEST_DEPS} asbuilt_test_support GTest::gtest_main GTest::gmock)
     asbuilt_warnings(${tests})
     gtest_discover_tests(${tests} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  endif()
+
+  # foo_fuzz.cpp -> fuzz_foo, a libFuzzer binary (scripts/fuzz builds and runs them).
+  if(ASBUILT_BUILD_FUZZERS)
+    foreach(src IN LISTS fuzz_sources)
+      get_filename_component(stem "${src}" NAME_WE)
+      string(REGEX REPLACE "_fuzz$" "" stem "${stem}")
+      add_executable(fuzz_${stem} "${src}")
+      target_link_libraries(fuzz_${stem} PRIVATE ${lib})
+      target_link_options(fuzz_${stem} PRIVATE -fsanitize=fuzzer)
+      set_target_properties(fuzz_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
+    endforeach()
   endif()
 endfunction()
