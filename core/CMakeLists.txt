@@ -3,12 +3,18 @@
 add_subdirectory(common)
 add_subdirectory(cloud)
 add_subdirectory(io)
-add_subdirectory(geometry)
-add_subdirectory(catalog)
-add_subdirectory(synth)
+foreach(module geometry catalog synth)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
 
 # Everything at once, for tools and the server.
 add_library(asbuilt_core INTERFACE)
 add_library(asbuilt::core ALIAS asbuilt_core)
-target_link_libraries(asbuilt_core INTERFACE
-  asbuilt::common asbuilt::cloud asbuilt::io asbuilt::geometry asbuilt::catalog asbuilt::synth)
+target_link_libraries(asbuilt_core INTERFACE asbuilt::common asbuilt::cloud asbuilt::io)
+foreach(module geometry catalog synth)
+  if(TARGET asbuilt_${module})
+    target_link_libraries(asbuilt_core INTERFACE asbuilt::${module})
+  endif()
+endforeach()

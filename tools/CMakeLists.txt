@@ -1,1 +1,7 @@
-# command-line tools
+# Command-line tools, one folder each.
+file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS tool_dirs)
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory("${dir}")
+  endif()
+endforeach()
