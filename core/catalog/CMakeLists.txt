@@ -1,0 +1,1 @@
+asbuilt_module(catalog DEPS asbuilt::common)
