@@ -1,0 +1,1 @@
+asbuilt_module(geometry DEPS asbuilt::cloud PRIVATE_DEPS nanoflann::nanoflann)

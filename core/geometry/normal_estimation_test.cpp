@@ -1,0 +1,122 @@
+#include "core/geometry/normal_estimation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/geometry/geometry_test_scenes.h"
+#include "core/geometry/local_pca.h"
+
+namespace asbuilt {
+namespace {
+
+double AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  // atan2 of |cross| and |dot| stays exact near 0 degrees, unlike acos.
+  const Eigen::Vector3d x = a.cast<double>().normalized(), y = b.cast<double>().normalized();
+  return std::atan2(x.cross(y).norm(), std::abs(x.dot(y))) * 180.0 / M_PI;
+}
+
+TEST(NormalEstimation, MatchesBruteForcePcaWithKnn) {
+  PointCloud cloud = testing::SpherePoints(1500, 1.0, 11);
+  NormalOptions opt;
+  opt.neighborhood.mode = NeighborhoodOptions::Mode::kKnn;
+  opt.neighborhood.k = 12;
+  auto rep = EstimateNormals(cloud, opt);
+  ASSERT_TRUE(rep.ok()) << rep.error().ToString();
+  EXPECT_EQ(rep->invalid, 0u);
+  const auto& pts = cloud.positions();
+  for (size_t q = 0; q < pts.size(); q += 37) {
+    std::vector<std::pair<float, uint32_t>> all;
+    for (uint32_t i = 0; i < pts.size(); ++i) all.push_back({(pts[i] - pts[q]).squaredNorm(), i});
+    std::partial_sort(all.begin(), all.begin() + 12, all.end());
+    std::vector<uint32_t> nb;
+    for (int i = 0; i < 12; ++i) nb.push_back(all[i].second);
+    const LocalPca brute = ComputeLocalPca(pts, nb, pts[q]);
+    ASSERT_TRUE(brute.valid);
+    EXPECT_LT(AngleDeg(cloud.normals()[q], brute.normal), 1e-2);
+    EXPECT_NEAR(cloud.curvature()[q], brute.curvature, 1e-5);
+  }
+}
+
+TEST(NormalEstimation, NoisyGeoreferencedPlaneWithinOneDegreeAuto) {
+  // 9 mm spacing, 5 mm noise: the case where k = 30 fails in PCL. The auto
+  // radius targets a 1 degree std. error per axis, so 4 degrees is > 4 sigma.
+  const Eigen::Vector3d origin(500000.0, 4000000.0, 100.0);
+  PointCloud cloud = testing::PlaneGrid(120, 120, 0.009, 0.005, 5, origin);
+  auto rep = EstimateNormals(cloud);
+  ASSERT_TRUE(rep.ok()) << rep.error().ToString();
+  EXPECT_NEAR(rep->scale.spacing, 0.009, 0.003);
+  EXPECT_NEAR(rep->scale.noise, 0.005, 0.001);
+  EXPECT_GT(rep->radius, 0.04);  // far above k = 30's ~28 mm
+  size_t within = 0;
+  size_t interior = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f p = cloud.positions()[i];
+    const Eigen::Vector3f rel = p - cloud.positions()[0];
+    if (rel.x() < 0.1f || rel.y() < 0.1f || rel.x() > 0.97f || rel.y() > 0.97f) continue;
+    ++interior;
+    if (AngleDeg(cloud.normals()[i], Eigen::Vector3f::UnitZ()) < 4.0) ++within;
+    EXPECT_GE(cloud.normals()[i].z(), 0.0f);  // oriented up without a viewpoint
+  }
+  EXPECT_GT(static_cast<double>(within) / interior, 0.99);
+}
+
+TEST(NormalEstimation, SphereNormalsRadialAndFaceViewpoint) {
+  PointCloud cloud = testing::SpherePoints(20000, 0.5, 2);
+  NormalOptions opt;
+  opt.viewpoint = Eigen::Vector3d::Zero();  // inside: normals point inwards
+  auto rep = EstimateNormals(cloud, opt);
+  ASSERT_TRUE(rep.ok());
+  double worst = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f radial = cloud.positions()[i].normalized();
+    worst = std::max(worst, AngleDeg(cloud.normals()[i], radial));
+    EXPECT_LT(cloud.normals()[i].dot(radial), 0.0f);
+    EXPECT_LT(cloud.curvature()[i], 0.02f);
+  }
+  EXPECT_LT(worst, 2.0);
+}
+
+TEST(NormalEstimation, DegenerateInputsGiveClearErrors) {
+  PointCloud empty;
+  auto r = EstimateNormals(empty);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidData);
+
+  PointCloud line;
+  for (int i = 0; i < 100; ++i) line.AddGlobal(Eigen::Vector3d(i * 0.01, 0, 0));
+  NormalOptions knn;
+  knn.neighborhood.mode = NeighborhoodOptions::Mode::kKnn;
+  knn.neighborhood.k = 10;
+  r = EstimateNormals(line, knn);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->invalid, line.size());  // collinear: no plane anywhere
+  EXPECT_TRUE(std::isnan(line.normals()[0].x()));
+
+  PointCloud nan_cloud = testing::RandomBox(50, 1.0, 1);
+  nan_cloud.positions()[7].y() = std::numeric_limits<float>::quiet_NaN();
+  r = EstimateNormals(nan_cloud, knn);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("point 7"), std::string::npos);
+
+  NormalOptions bad;
+  bad.neighborhood.mode = NeighborhoodOptions::Mode::kRadius;
+  bad.neighborhood.radius = -1;
+  r = EstimateNormals(nan_cloud, bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(r.error().message.find("radius"), std::string::npos);
+}
+
+TEST(NormalEstimation, CancellationStops) {
+  PointCloud cloud = testing::RandomBox(50000, 1.0, 3);
+  Progress cancel([](std::string_view, double) { return false; }, std::chrono::milliseconds(0));
+  NormalOptions knn;
+  knn.neighborhood.mode = NeighborhoodOptions::Mode::kKnn;
+  auto r = EstimateNormals(cloud, knn, cancel);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kCancelled);
+}
+
+}  // namespace
+}  // namespace asbuilt
