@@ -1,1 +1,26 @@
-# benchmarks
+# Benchmarks: AsBuilt beside PCL and Open3D on the same data, in one run.
+# Not tests: they print numbers and ratios (docs/performance.md).
+find_package(PCL 1.13 QUIET COMPONENTS common io features kdtree search)
+find_package(Open3D QUIET)
+find_package(OpenMP QUIET)
+if(NOT PCL_FOUND OR NOT Open3D_FOUND OR NOT OpenMP_CXX_FOUND)
+  message(STATUS "bench: PCL, Open3D or OpenMP not found; benchmarks skipped")
+  return()
+endif()
+
+# PCL and Open3D stay in these two files; the rest of bench/ never sees them.
+add_library(asbuilt_bench_references STATIC reference_pcl.cpp reference_open3d.cpp)
+target_include_directories(asbuilt_bench_references PRIVATE "${PROJECT_SOURCE_DIR}" ${PCL_INCLUDE_DIRS})
+target_compile_definitions(asbuilt_bench_references PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(asbuilt_bench_references PUBLIC Eigen3::Eigen
+  PRIVATE ${PCL_LIBRARIES} Open3D::Open3D OpenMP::OpenMP_CXX)
+
+file(GLOB bench_mains CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(src IN LISTS bench_mains)
+  get_filename_component(stem "${src}" NAME_WE)
+  string(REGEX REPLACE "_bench$" "" stem "${stem}")
+  string(REPLACE "_" "-" exe "asbuilt-bench-${stem}")
+  add_executable(${exe} "${src}")
+  target_link_libraries(${exe} PRIVATE asbuilt::core asbuilt_bench_references CLI11::CLI11)
+  asbuilt_warnings(${exe})
+endforeach()
