@@ -1,0 +1,1 @@
+asbuilt_module(io_las DEPS asbuilt::io_base)
