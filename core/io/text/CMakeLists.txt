@@ -1,1 +1,0 @@
-asbuilt_module(io_text DEPS asbuilt::io_base)
