@@ -1,0 +1,1 @@
+asbuilt_module(io_ply DEPS asbuilt::io_base)
