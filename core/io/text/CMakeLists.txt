@@ -1,0 +1,1 @@
+asbuilt_module(io_text DEPS asbuilt::io_base)
