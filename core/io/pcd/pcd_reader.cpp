@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <string>
@@ -18,6 +19,7 @@ namespace {
 constexpr size_t kBatchBytes = size_t{1} << 20;
 constexpr size_t kAsciiBatchPoints = 4096;
 constexpr const char* kStage = "read pcd";
+constexpr uint64_t kMaxZeroPadding = uint64_t{1} << 16;
 
 class PcdBodyReader {
  public:
@@ -216,9 +218,20 @@ Status PcdBodyReader::ReadAscii() {
 
 Status PcdBodyReader::CheckEnd() {
   if (header_.data != PcdData::kAscii) {
-    if (reader_.at_end()) return Status::Ok();
-    return reader_.ErrorAt(reader_.offset(), "file has " + std::to_string(reader_.remaining()) +
-                                                 " bytes more than the header declares");
+    // PCL's writer pads binary files with zeros (a few KiB, up to its mapping
+    // size): accept a zero tail, reject anything else as garbage.
+    const uint64_t at = reader_.offset();
+    const uint64_t tail = reader_.remaining();
+    bool zeros = tail <= kMaxZeroPadding;
+    for (uint64_t left = tail; zeros && left > 0;) {
+      const size_t n = static_cast<size_t>(std::min<uint64_t>(left, 4096));
+      const uint8_t* p = reader_.Take(n);
+      zeros = p != nullptr && std::all_of(p, p + n, [](uint8_t b) { return b == 0; });
+      left -= n;
+    }
+    if (zeros) return Status::Ok();
+    return reader_.ErrorAt(at, "file has " + std::to_string(tail) +
+                                   " bytes more than the header declares (and not PCL's zero padding)");
   }
   for (;;) {
     const uint64_t at = reader_.offset();
