@@ -1,5 +1,6 @@
 // ReadLas: header -> VLRs (-> EVLRs) -> point records in batches.
 #include <algorithm>
+#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -21,6 +22,15 @@ namespace {
 // About 1 MiB of records per Take(): large enough to amortize the call,
 // small enough to stay inside FileReader's buffer.
 constexpr size_t kBatchBytes = size_t{1} << 20;
+// A small file gets a small buffer (at least one 65535-byte record fits).
+constexpr size_t kMinBuffer = size_t{64} << 10;
+
+size_t BufferSizeFor(const std::string& path) {
+  std::error_code ec;
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return FileReader::kDefaultBufferSize;
+  return static_cast<size_t>(std::clamp<uintmax_t>(size, kMinBuffer, FileReader::kDefaultBufferSize));
+}
 
 Result<las::LasHeader> ReadHeader(FileReader& reader, std::vector<std::string>& warnings) {
   const size_t n = static_cast<size_t>(std::min<uint64_t>(reader.size(), las::kHeaderSize14));
@@ -59,11 +69,12 @@ std::optional<Eigen::Vector3d> ExpectedCentre(const las::LasHeader& h, const Eig
   return std::nullopt;
 }
 
-Status ReadPoints(FileReader& reader, const las::LasHeader& h, las::LasPointDecoder& decoder,
-                  PointCloud& cloud, std::vector<std::string>& warnings) {
+Status ReadPoints(FileReader& reader, size_t buffer_size, const las::LasHeader& h,
+                  las::LasPointDecoder& decoder, PointCloud& cloud,
+                  std::vector<std::string>& warnings) {
   const size_t n = static_cast<size_t>(h.point_count());
   const size_t length = h.record_length;
-  const size_t per_batch = std::max<size_t>(1, kBatchBytes / length);
+  const size_t per_batch = std::max<size_t>(1, std::min(kBatchBytes, buffer_size) / length);
   std::optional<LocalFrameBuilder> frame;
   for (size_t first = 0; first < n; first += per_batch) {
     const size_t count = std::min(per_batch, n - first);
@@ -90,7 +101,8 @@ Status ReadPoints(FileReader& reader, const las::LasHeader& h, las::LasPointDeco
 }  // namespace
 
 Result<ReadResult> ReadLas(const std::string& path, const ReadOptions& options) {
-  auto opened = FileReader::Open(path, options.progress);
+  const size_t buffer_size = BufferSizeFor(path);
+  auto opened = FileReader::Open(path, options.progress, buffer_size);
   if (!opened) return opened.error();
   FileReader& reader = **opened;
   ReadResult result;
@@ -117,7 +129,7 @@ Result<ReadResult> ReadLas(const std::string& path, const ReadOptions& options) 
   const size_t n = static_cast<size_t>(h.point_count());
   las::LasPointDecoder decoder(layout, extra, h.scale, h.offset, cloud, n, report.kept_fields,
                                report.warnings);
-  if (auto s = ReadPoints(reader, h, decoder, cloud, report.warnings); !s) return s.error();
+  if (auto s = ReadPoints(reader, buffer_size, h, decoder, cloud, report.warnings); !s) return s.error();
 
   report.format = "las " + std::to_string(h.version_major) + "." +
                   std::to_string(h.version_minor) + " point format " +

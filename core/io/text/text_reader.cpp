@@ -1,6 +1,8 @@
 // ReadText: line by line, deciding delimiter and column mapping from the
 // first data line (text_format.h gives the rules).
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
@@ -322,7 +324,13 @@ Status TextReader::Finish() {
 }  // namespace
 
 Result<ReadResult> ReadText(const std::string& path, const ReadOptions& options) {
-  auto opened = FileReader::Open(path, options.progress);
+  // A small file gets a small buffer; lines longer than it are still read.
+  std::error_code ec;
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  const size_t buffer = ec ? FileReader::kDefaultBufferSize
+                           : static_cast<size_t>(std::clamp<uintmax_t>(
+                                 size, size_t{64} << 10, FileReader::kDefaultBufferSize));
+  auto opened = FileReader::Open(path, options.progress, buffer);
   if (!opened) return opened.error();
   ReadResult result;
   TextReader reader(**opened, options, result);
