@@ -8,6 +8,7 @@
 #include "core/common/parallel_for.h"
 #include "core/geometry/finite_check.h"
 #include "core/geometry/local_pca.h"
+#include "core/geometry/local_quadric.h"
 
 namespace asbuilt {
 
@@ -68,19 +69,20 @@ Result<CloudScale> EstimateCloudScale(const PointCloud& cloud, const KdTree& tre
   scale.spacing = Median(spacings);
   scale.samples = spacings.size();
 
-  // Noise: RMS residual off the local plane at ~100 neighbours.
-  const float radius = static_cast<float>(6.0 * scale.spacing);
+  // Noise: RMS residual of a local quadric at ~50 neighbours. A quadric
+  // (not a plane) so that pipes and other curved parts read as their noise,
+  // not their curvature.
+  const float radius = static_cast<float>(4.0 * scale.spacing);
   std::vector<double> rms(sample.size(), -1.0);
   const bool ok2 = ParallelFor(sample.size(), 256, options.threads, [&](size_t b, size_t e, int) {
     std::vector<uint32_t> idx;
     std::vector<float> d2;
     for (size_t s = b; s < e; ++s) {
       tree.RadiusKnn(pts[sample[s]], radius, 256, idx, d2);
-      if (idx.size() < 12) continue;
+      if (idx.size() < 16) continue;
       const LocalPca pca = ComputeLocalPca(pts, idx, pts[sample[s]]);
-      if (!pca.valid) continue;
-      const double n = static_cast<double>(idx.size());
-      rms[s] = std::sqrt(std::max(pca.eigenvalues[0], 0.0) * n / (n - 3.0));
+      const LocalQuadric quadric = FitLocalQuadric(pts, idx, pts[sample[s]], pca);
+      if (quadric.valid) rms[s] = quadric.rms;
     }
   }, progress.Sub(0.5, 1.0), "scale");
   if (!ok2) return MakeError(ErrorCode::kCancelled, "cancelled");

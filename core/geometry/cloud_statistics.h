@@ -12,7 +12,7 @@ namespace asbuilt {
 
 struct CloudScale {
   double spacing = 0.0;  // 1/sqrt(areal density), median over samples (m); a grid's pitch
-  double noise = 0.0;    // robust std. deviation of points off their local plane (m)
+  double noise = 0.0;    // robust std. deviation of points off their local surface (m)
   size_t samples = 0;    // points the estimate is based on
 };
 
@@ -21,10 +21,10 @@ struct CloudScaleOptions {
   int threads = 0;
 };
 
-// Needs >= 20 finite points. The noise estimate fits planes at a radius of
-// 6 x spacing (about 100 neighbours on a surface) and takes the median RMS
-// residual, so edges and curved parts do not dominate it; corrected for the
-// bias of a median of chi-distributed residuals.
+// Needs >= 20 finite points. The noise estimate fits a local quadric height
+// field at a radius of 4 x spacing (about 50 neighbours on a surface) and
+// takes the median RMS residual (corrected for the 6 fitted parameters), so
+// edges and curved parts do not dominate it.
 Result<CloudScale> EstimateCloudScale(const PointCloud& cloud, const KdTree& tree,
                                       const CloudScaleOptions& options = {},
                                       const Progress& progress = {});

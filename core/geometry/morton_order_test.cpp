@@ -75,3 +75,26 @@ TEST(CloudScale, RandomSurfaceSamplesAreNotUnderestimated) {
 
 }  // namespace
 }  // namespace asbuilt
+
+namespace asbuilt {
+namespace {
+
+TEST(CloudScale, NoiseOnAThinPipeIsNotItsCurvature) {
+  // 60 mm pipe sampled at 5 mm with 1 mm noise: a plane fit would read the
+  // curvature as several mm of "noise".
+  PointCloud pipe;
+  testing::TestRng rng(12);
+  const double r = 0.03;
+  for (int i = 0; i < 30000; ++i) {
+    const double t = rng.Uniform(0, 2 * M_PI), z = rng.Uniform(0, 1.5);
+    const double rr = r + 0.001 * rng.Normal();
+    pipe.AddGlobal({rr * std::cos(t), rr * std::sin(t), z});
+  }
+  const KdTree tree(pipe.positions());
+  auto s = EstimateCloudScale(pipe, tree);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(s->noise, 0.001, 0.0003);
+}
+
+}  // namespace
+}  // namespace asbuilt
