@@ -142,11 +142,19 @@ Status TextReader::OnLine(std::string_view line, uint64_t at) {
 
 Result<bool> TextReader::Decide(std::string_view line, uint64_t at) {
   delimiter_ = options_.text.delimiter != 0 ? options_.text.delimiter : text::DetectDelimiter(line);
-  if (delimiter_ == '\t' && options_.text.delimiter == 0 && line.find(' ') != std::string_view::npos &&
-      line.find(',') == std::string_view::npos) {
-    delimiter_ = text::kBlank;  // "1 2\t3": treat tabs and spaces alike
-  }
   text::SplitFields(line, delimiter_, fields_);
+  if (delimiter_ == '\t' && options_.text.delimiter == 0) {
+    // "1 2\t3": numbers separated by tabs and spaces alike. A header such as
+    // "X\tScalar field" keeps the tab.
+    bool inner_blank = false;
+    for (auto f : fields_) inner_blank |= f.find(' ') != std::string_view::npos;
+    std::vector<std::string_view> blank_fields;
+    text::SplitFields(line, text::kBlank, blank_fields);
+    if (inner_blank && AllNumbers(blank_fields)) {
+      delimiter_ = text::kBlank;
+      fields_ = blank_fields;
+    }
+  }
   if (const auto count = PtsCount(fields_)) {
     // The first line of a PTS file; the columns come from the next line.
     if (auto s = OnPtsCount(*count, at); !s) return s.error();
@@ -166,7 +174,11 @@ Result<bool> TextReader::Decide(std::string_view line, uint64_t at) {
   } else {
     std::vector<std::string_view> names;
     if (!header_comment_.empty()) text::SplitFields(header_comment_, delimiter_, names);
-    if (names.size() == fields_.size() && !AllNumbers(names)) {
+    // A comment is a header only when it names a complete mapping ("//X,Y,Z");
+    // "# my scan data" is just a comment.
+    const bool comment_header = names.size() == fields_.size() && !AllNumbers(names) &&
+                                text::CheckColumns(NamesToColumns(names), "").ok();
+    if (comment_header) {
       columns_ = NamesToColumns(names);
       mapping_source_ = "the header comment before line " + std::to_string(line_number_);
     } else if (auto defaults = text::DefaultColumns(fields_.size())) {

@@ -102,6 +102,24 @@ TEST(TextReader, CloudCompareHeaderCommentGivesTheMapping) {
   EXPECT_FALSE(r->cloud.has_colors());
 }
 
+TEST(TextReader, OrdinaryCommentsAreNotHeaders) {
+  TempDir dir;
+  auto r = ReadString(dir, "# my scan data\n1 2 3\n");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->cloud.GlobalPosition(0), Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(TextReader, TabsAndBlanksMixed) {
+  TempDir dir;
+  auto mixed = ReadString(dir, "1 2\t3\n4\t5 6\n");
+  ASSERT_TRUE(mixed.ok()) << mixed.error().message;
+  EXPECT_EQ(mixed->cloud.GlobalPosition(1), Eigen::Vector3d(4, 5, 6));
+  auto header = ReadString(dir, "X\tY\tZ\tScalar field\n1\t2\t3\t0.5\n");
+  ASSERT_TRUE(header.ok()) << header.error().message;
+  ASSERT_NE(header->cloud.FindField("Scalar field"), nullptr);
+  EXPECT_EQ(header->cloud.FindField("Scalar field")->Get(0), 0.5);
+}
+
 TEST(TextReader, ExplicitMappingSkipsAndAddsFields) {
   TempDir dir;
   ReadOptions options;
