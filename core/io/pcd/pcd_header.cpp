@@ -40,6 +40,7 @@ class HeaderParser {
         continue;
       }
       SplitAsciiTokens(trimmed, tokens_);
+      if (tokens_.empty()) continue;  // blanks other than spaces, e.g. a vertical tab
       const std::string key = Upper(tokens_[0]);
       if (seen_.count(key) != 0 && key != "DATA") return Fail("'" + key + "' appears twice").error();
       seen_.insert(key);

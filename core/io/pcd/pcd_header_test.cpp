@@ -47,6 +47,9 @@ TEST(PcdHeader, OlderHeadersAreAcceptedLeniently) {
   ASSERT_TRUE(h.ok()) << h.error().message;
   EXPECT_EQ(h->points, 3u);
   EXPECT_EQ(h->height, 1u);
+  // A line of other blanks (found by the fuzzer) is an empty line, not a crash.
+  auto blank = ParseText(dir, "VERSION .7\n\v\f\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n");
+  ASSERT_TRUE(blank.ok()) << blank.error().message;
   auto h6 = ParseText(dir, "VERSION .6\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 5\nDATA binary\n");
   ASSERT_TRUE(h6.ok()) << h6.error().message;
   EXPECT_EQ(h6->width, 5u);

@@ -11,6 +11,7 @@
 #include "core/io/pcd/pcd_format.h"
 #include "core/io/pcd/pcd_header.h"
 #include "core/io/ply/ascii_values.h"
+#include "core/io/ply/open_reader.h"
 #include "core/io/ply/point_record_decoder.h"
 
 namespace asbuilt::io {
@@ -185,7 +186,8 @@ Status PcdBodyReader::ParseAsciiLine(uint64_t index, uint64_t at, uint8_t* recor
 
 Status PcdBodyReader::ReadAscii() {
   const size_t stride = std::max<size_t>(header_.point_size, 1);
-  const size_t batch_points = std::clamp<size_t>(kBatchBytes / stride, 1, kAsciiBatchPoints);
+  const size_t batch_points = static_cast<size_t>(
+      std::min<uint64_t>(std::clamp<size_t>(kBatchBytes / stride, 1, kAsciiBatchPoints), header_.points));
   std::vector<uint8_t> scratch(batch_points * stride);
   std::vector<uint64_t> offsets(batch_points);
   const auto columns = RecordColumns(scratch.data());
@@ -248,7 +250,7 @@ Status PcdBodyReader::CheckEnd() {
 }  // namespace
 
 Result<ReadResult> ReadPcd(const std::string& path, const ReadOptions& options) {
-  auto opened = FileReader::Open(path, options.progress);
+  auto opened = OpenForReading(path, options.progress);
   if (!opened.ok()) return opened.error();
   FileReader& reader = **opened;
   auto header = ReadPcdHeader(reader);

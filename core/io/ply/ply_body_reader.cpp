@@ -118,7 +118,8 @@ Status PlyBodyReader::ReadBinaryFixed(const PlyElement& vertex, const PlyVertexL
 Status PlyBodyReader::ReadPacked(const PlyElement& vertex, const PlyVertexLayout& layout,
                                  PointRecordDecoder& decoder) {
   const size_t stride = std::max<size_t>(layout.packed_size, 1);
-  const size_t batch_points = std::clamp<size_t>(kBatchBytes / stride, 1, kAsciiBatchPoints);
+  const size_t batch_points = static_cast<size_t>(
+      std::min<uint64_t>(std::clamp<size_t>(kBatchBytes / stride, 1, kAsciiBatchPoints), vertex.count));
   std::vector<uint8_t> scratch(batch_points * stride);
   std::vector<uint64_t> offsets(batch_points);
   std::vector<ColumnView> columns(layout.fields.size());

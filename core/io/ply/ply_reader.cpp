@@ -2,6 +2,7 @@
 #include <string>
 
 #include "core/io/base/file_reader.h"
+#include "core/io/ply/open_reader.h"
 #include "core/io/ply/ply_body_reader.h"
 #include "core/io/ply/ply_format.h"
 #include "core/io/ply/ply_header.h"
@@ -11,7 +12,7 @@
 namespace asbuilt::io {
 
 Result<ReadResult> ReadPly(const std::string& path, const ReadOptions& options) {
-  auto opened = FileReader::Open(path, options.progress);
+  auto opened = OpenForReading(path, options.progress);
   if (!opened.ok()) return opened.error();
   FileReader& reader = **opened;
 
