@@ -19,6 +19,9 @@ void AppendBuffers(std::vector<PointBuffer>& buffers, const ChannelRequest& requ
   size_t n = cloud.size();
   for (const auto& b : buffers) n += b.positions.size();
   cloud.positions().reserve(n);
+  // Extra fields are created (sized to the points so far) before any append.
+  if (request.part_ids) FieldFor(cloud, kPartIdField);
+  if (request.station_ids) FieldFor(cloud, kStationIdField);
   for (auto& b : buffers) {
     Append(cloud.positions(), b.positions);
     Append(cloud.labels(), b.labels);
