@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/io/base/file_reader.h"
@@ -339,6 +340,24 @@ TEST(LasWriter, RefusesEmptyCloudsAndImpossibleVersions) {
   s = WriteLasWithPlan(path, cloud, plan);
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.error().message, HasSubstr("does not define point format 6"));
+}
+
+TEST(LasWriter, RefusesNonFinitePointsAndBadScales) {
+  TempDir dir;
+  const std::string path = dir.File("nan.las");
+  PointCloud cloud = MakeCloud(0, 10, 4);
+  WriteOptions options;
+  options.las_scale = -1.0;
+  Status s = WriteLas(path, cloud, options);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_THAT(s.error().message, HasSubstr("nan.las"));
+  EXPECT_THAT(s.error().message, HasSubstr("las_scale"));
+  cloud.positions()[2].x() = std::numeric_limits<float>::quiet_NaN();
+  s = WriteLas(path, cloud);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(LasWriter, WritesReturnCountsAndExactBounds) {
