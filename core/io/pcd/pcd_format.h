@@ -25,7 +25,8 @@ Result<ReadResult> ReadPcd(const std::string& path, const ReadOptions& options =
 
 // options.encoding: kBinary, kAscii or kBinaryCompressed. Coordinates F 4 or
 // F 8 per UseDoubleCoordinates(cloud, options.precision); colours are packed
-// PCL style and so reduced to 8 bits per channel (the header says so).
+// PCL style as 0x00RRGGBB (F 4, or U 4 in ascii as PCL writes it) and so
+// reduced to 8 bits per channel (a header comment says so).
 Status WritePcd(const std::string& path, const PointCloud& cloud, const WriteOptions& options = {});
 
 }  // namespace asbuilt::io

@@ -15,7 +15,7 @@ namespace {
 constexpr size_t kWriteBatchPoints = 16384;
 constexpr const char* kStage = "write pcd";
 
-std::vector<EncodedField> PcdOutputFields(const PointCloud& cloud, bool double_coordinates) {
+std::vector<EncodedField> PcdOutputFields(const PointCloud& cloud, bool double_coordinates, PcdData data) {
   std::vector<EncodedField> fields;
   OutputNames names;
   auto add = [&](const char* name, ScalarType type, PointTarget target) {
@@ -32,8 +32,11 @@ std::vector<EncodedField> PcdOutputFields(const PointCloud& cloud, bool double_c
     add("normal_z", ScalarType::kFloat32, PointTarget::kNormalZ);
   }
   if (cloud.has_curvature()) add("curvature", ScalarType::kFloat32, PointTarget::kCurvature);
-  // PCL packs colour into the bits of a float ("rgb", F 4).
-  if (cloud.has_colors()) add("rgb", ScalarType::kFloat32, PointTarget::kPackedRgb);
+  // PCL packs colour into the bits of a float ("rgb", F 4); in ascii it
+  // declares it U 4 and prints the integer, which is what its reader expects.
+  if (cloud.has_colors()) {
+    add("rgb", data == PcdData::kAscii ? ScalarType::kUInt32 : ScalarType::kFloat32, PointTarget::kPackedRgb);
+  }
   if (cloud.has_intensity()) add("intensity", ScalarType::kFloat32, PointTarget::kIntensity);
   if (cloud.has_labels()) add("label", ScalarType::kUInt32, PointTarget::kLabel);
   if (cloud.has_object_ids()) add("object_id", ScalarType::kInt32, PointTarget::kObjectId);
@@ -117,7 +120,7 @@ Status WritePcd(const std::string& path, const PointCloud& cloud, const WriteOpt
     return MakeError(s.error().code, path + ": " + s.error().message);
   }
   const bool use_double = UseDoubleCoordinates(cloud, options.precision);
-  const PointRecordEncoder encoder(cloud, PcdOutputFields(cloud, use_double), false);
+  const PointRecordEncoder encoder(cloud, PcdOutputFields(cloud, use_double, data), false);
   auto created = FileWriter::Create(path);
   if (!created.ok()) return created.error();
   FileWriter& out = **created;

@@ -95,6 +95,11 @@ TEST(PcdWriter, HeaderFollowsPclConventions) {
   EXPECT_NE(text.find("SIZE 8 8 8 4 4 4 4 4 4 4 4 1 4 8 2 4\n"), std::string::npos);
   EXPECT_NE(text.find("TYPE F F F F F F F F F U I U F F I U\n"), std::string::npos);
   EXPECT_NE(text.find("WIDTH 5\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5\nDATA binary\n"), std::string::npos);
+  // In ascii PCL declares the packed colour U 4 and prints its integer.
+  WriteOptions ascii;
+  ascii.encoding = Encoding::kAscii;
+  ASSERT_TRUE(WritePcd(path, MakeTestCloud(5), ascii).ok());
+  EXPECT_NE(ReadFile(path).find("TYPE F F F F F F F U F U I U F F I U\n"), std::string::npos);
 }
 
 TEST(PcdWriter, CompressedIsSmallerForSmoothData) {
