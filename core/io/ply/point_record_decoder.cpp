@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "core/io/base/endian.h"
+#include "core/io/ply/huge_pages.h"
 
 namespace asbuilt::io {
 namespace {
@@ -153,6 +154,13 @@ void PointRecordDecoder::Reserve(size_t points) {
   if (has_labels_) cloud_.labels().reserve(points);
   if (has_object_ids_) cloud_.object_ids().reserve(points);
   for (auto& f : cloud_.extra_fields()) f.Reserve(points);
+  AdviseHugePages(cloud_.positions());
+  if (has_normals_) AdviseHugePages(cloud_.normals());
+  if (has_colors_) AdviseHugePages(cloud_.colors());
+  if (has_intensity_) AdviseHugePages(cloud_.intensity());
+  if (has_curvature_) AdviseHugePages(cloud_.curvature());
+  if (has_labels_) AdviseHugePages(cloud_.labels());
+  if (has_object_ids_) AdviseHugePages(cloud_.object_ids());
 }
 
 void PointRecordDecoder::ResizeChannels(size_t n) {
