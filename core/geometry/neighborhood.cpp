@@ -31,6 +31,9 @@ Status ValidateNeighborhood(const NeighborhoodOptions& o) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "neighborhood.min_neighbors must be >= 3, got " + std::to_string(o.min_neighbors));
   }
+  if (o.sparse_fallback_k < 0 || o.sparse_fallback_k > 10000) {
+    return MakeError(ErrorCode::kInvalidArgument, "neighborhood.sparse_fallback_k must be in [0, 10000]");
+  }
   if (o.mode == Mode::kAuto && !(o.target_normal_error_deg > 0.0 && o.target_normal_error_deg < 45.0)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "neighborhood.target_normal_error_deg must be in (0, 45)");

@@ -18,7 +18,12 @@ struct NeighborhoodOptions {
   int k = 30;
   double radius = 0.0;       // m, for kRadius
   int max_neighbors = 200;   // cap for kAuto/kRadius (keeps cost bounded in dense spots)
-  int min_neighbors = 6;     // fewer => kDegenerate for that point (normal left invalid)
+  int min_neighbors = 6;     // fewer => no normal for that point (NaN, counted)
+  // kAuto only: where the radius holds fewer than this many points (sparse
+  // parts of a scan: far from the station, grazing angles), the neighbourhood
+  // grows to this many nearest points instead of leaving the point without a
+  // normal. 0 disables the fallback.
+  int sparse_fallback_k = 12;
   // Target angular standard error of a PCA normal for kAuto, in degrees.
   double target_normal_error_deg = 1.0;
 };

@@ -59,6 +59,8 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
   if (options.viewpoint) viewpoint = cloud.LocalFromGlobal(*options.viewpoint);
 
   std::atomic<size_t> invalid{0};
+  std::atomic<size_t> fallback{0};
+  const int fallback_k = nb.mode == Mode::kAuto ? nb.sparse_fallback_k : 0;
   std::atomic<uint64_t> neighbor_total{0};
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const bool ok = ParallelFor(n, 2048, options.threads, [&](size_t begin, size_t end, int) {
@@ -67,9 +69,14 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
     idx.reserve(cap);
     d2.reserve(cap);
     size_t local_invalid = 0;
+    size_t local_fallback = 0;
     uint64_t local_neighbors = 0;
     for (size_t i = begin; i < end; ++i) {
       tree.RadiusKnn(pts[i], radius, cap, idx, d2);
+      if (fallback_k > 0 && static_cast<int>(idx.size()) < fallback_k) {
+        tree.Knn(pts[i], fallback_k, idx, d2);
+        ++local_fallback;
+      }
       local_neighbors += idx.size();
       LocalPca pca;
       if (static_cast<int>(idx.size()) >= nb.min_neighbors) pca = ComputeLocalPca(pts, idx, pts[i]);
@@ -89,10 +96,12 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
       cloud.curvature()[i] = pca.curvature;
     }
     invalid += local_invalid;
+    fallback += local_fallback;
     neighbor_total += local_neighbors;
   }, progress.Sub(nb.mode == Mode::kAuto ? 0.1 : 0.0, 1.0), "normals");
   if (!ok) return MakeError(ErrorCode::kCancelled, "normal estimation cancelled");
   report.invalid = invalid.load();
+  report.sparse_fallback = fallback.load();
   report.mean_neighbors = static_cast<double>(neighbor_total.load()) / static_cast<double>(n);
   return report;
 }

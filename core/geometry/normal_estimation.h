@@ -25,6 +25,7 @@ struct NormalReport {
   int k = 0;                 // k used (kKnn), else the neighbour cap
   CloudScale scale;          // measured, for kAuto
   size_t invalid = 0;        // points with too few neighbours: normal and curvature NaN
+  size_t sparse_fallback = 0;  // kAuto: points whose radius held too few, given k nearest
   double mean_neighbors = 0.0;
 };
 

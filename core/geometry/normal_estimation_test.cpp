@@ -120,3 +120,31 @@ TEST(NormalEstimation, CancellationStops) {
 
 }  // namespace
 }  // namespace asbuilt
+
+namespace asbuilt {
+namespace {
+
+TEST(NormalEstimation, SparsePartsOfAScanStillGetNormals) {
+  // A dense patch next to a sparse one (density falls with range in a scan):
+  // the auto radius follows the dense median, the sparse part falls back to
+  // its nearest neighbours instead of being left without normals.
+  PointCloud cloud = testing::PlaneGrid(200, 200, 0.005, 0.0005, 1);
+  PointCloud sparse = testing::PlaneGrid(20, 20, 0.05, 0.0005, 2, Eigen::Vector3d(2.0, 0, 0));
+  for (size_t i = 0; i < sparse.size(); ++i) cloud.AddGlobal(sparse.GlobalPosition(i));
+  auto rep = EstimateNormals(cloud);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_EQ(rep->invalid, 0u);
+  EXPECT_GE(rep->sparse_fallback, sparse.size());
+  for (size_t i = cloud.size() - sparse.size(); i < cloud.size(); ++i) {
+    ASSERT_TRUE(cloud.normals()[i].allFinite());
+    EXPECT_GT(std::abs(cloud.normals()[i].z()), 0.99f);
+  }
+  NormalOptions strict;
+  strict.neighborhood.sparse_fallback_k = 0;
+  auto strict_rep = EstimateNormals(cloud, strict);
+  ASSERT_TRUE(strict_rep.ok());
+  EXPECT_GE(strict_rep->invalid, sparse.size());
+}
+
+}  // namespace
+}  // namespace asbuilt

@@ -185,10 +185,10 @@ Status RunPreprocess(PreprocessArgs args, const Progress& progress) {
     auto r = EstimateNormals(cloud, n, progress);
     if (!r.ok()) return r.error();
     EndProgressLine();
-    spdlog::info("normals: radius {:.2f} mm, mean {:.1f} neighbours, {} without a normal; "
-                 "spacing {:.2f} mm, noise {:.2f} mm",
-                 1000 * r->radius, r->mean_neighbors, r->invalid, 1000 * r->scale.spacing,
-                 1000 * r->scale.noise);
+    spdlog::info("normals: radius {:.2f} mm, mean {:.1f} neighbours, {} widened to the nearest in "
+                 "sparse parts, {} without a normal; spacing {:.2f} mm, noise {:.2f} mm",
+                 1000 * r->radius, r->mean_neighbors, r->sparse_fallback, r->invalid,
+                 1000 * r->scale.spacing, 1000 * r->scale.noise);
   }
   io::WriteOptions w;
   w.progress = progress;
