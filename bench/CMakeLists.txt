@@ -15,12 +15,18 @@ target_compile_definitions(asbuilt_bench_references PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(asbuilt_bench_references PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} Open3D::Open3D OpenMP::OpenMP_CXX)
 
+# The benchmark data: scenes from the generator.
+add_library(asbuilt_bench_scene STATIC bench_scene.cpp)
+target_include_directories(asbuilt_bench_scene PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(asbuilt_bench_scene PUBLIC asbuilt::cloud PRIVATE asbuilt::synth fmt::fmt)
+asbuilt_warnings(asbuilt_bench_scene)
+
 file(GLOB bench_mains CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(src IN LISTS bench_mains)
   get_filename_component(stem "${src}" NAME_WE)
   string(REGEX REPLACE "_bench$" "" stem "${stem}")
   string(REPLACE "_" "-" exe "asbuilt-bench-${stem}")
   add_executable(${exe} "${src}")
-  target_link_libraries(${exe} PRIVATE asbuilt::core asbuilt_bench_references CLI11::CLI11)
+  target_link_libraries(${exe} PRIVATE asbuilt::core asbuilt_bench_scene asbuilt_bench_references CLI11::CLI11 fmt::fmt)
   asbuilt_warnings(${exe})
 endforeach()
