@@ -1,5 +1,7 @@
 # Benchmarks: AsBuilt beside PCL and Open3D on the same data, in one run.
-# Not tests: they print numbers and ratios (docs/performance.md).
+# Not tests: they print numbers and ratios (docs/performance.md). Executables
+# land in build/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 find_package(PCL 1.13 QUIET COMPONENTS common io features kdtree search)
 find_package(Open3D QUIET)
 find_package(OpenMP QUIET)

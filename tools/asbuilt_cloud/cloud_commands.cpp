@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -146,6 +147,12 @@ Status RunConvert(ConvertArgs args) {
 }
 
 Status RunPreprocess(PreprocessArgs args, const Progress& progress) {
+  // Refuse absurd parameters before reading a large file, not after.
+  if (!(args.voxel >= 0.0) || !std::isfinite(args.voxel)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "--voxel: voxel_size must be a positive length in metres (0 = off), got " +
+                         std::to_string(args.voxel));
+  }
   auto read = Read(args.input, args.read, args.drop_non_finite);
   if (!read.ok()) return read.error();
   PointCloud cloud = std::move(read->cloud);
