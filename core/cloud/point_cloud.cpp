@@ -1,5 +1,6 @@
 #include "core/cloud/point_cloud.h"
 
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -14,6 +15,16 @@ std::string_view LengthUnitName(LengthUnit unit) {
     case LengthUnit::kUnknown: return "unknown";
   }
   return "unknown";
+}
+
+LengthUnit ParseLengthUnit(std::string_view name) {
+  std::string n(name);
+  for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (n == "metre" || n == "meter" || n == "metres" || n == "meters" || n == "m") return LengthUnit::kMetre;
+  if (n == "millimetre" || n == "millimeter" || n == "mm") return LengthUnit::kMillimetre;
+  if (n == "foot" || n == "feet" || n == "ft") return LengthUnit::kFoot;
+  if (n == "us_survey_foot" || n == "us-ft" || n == "ftus") return LengthUnit::kUsSurveyFoot;
+  return LengthUnit::kUnknown;
 }
 
 double MetresPerUnit(LengthUnit unit) {

@@ -32,6 +32,8 @@ inline constexpr double kMaxLocalOffset = 8192.0;
 
 enum class LengthUnit : uint8_t { kMetre, kMillimetre, kFoot, kUsSurveyFoot, kUnknown };
 std::string_view LengthUnitName(LengthUnit unit);
+// Inverse of LengthUnitName, lenient: "Meter", "m", "ft", "us-ft"...; else kUnknown.
+LengthUnit ParseLengthUnit(std::string_view name);
 double MetresPerUnit(LengthUnit unit);  // NaN for kUnknown
 
 // The frame a cloud's global coordinates are expressed in.

@@ -5,7 +5,7 @@
 
 #include "core/io/base/endian.h"
 #include "core/io/pcd/lzf.h"
-#include "core/io/ply/ascii_values.h"
+#include "core/io/base/ascii_values.h"
 
 namespace asbuilt::io {
 namespace {

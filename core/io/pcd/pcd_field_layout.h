@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/io/pcd/pcd_header.h"
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
 

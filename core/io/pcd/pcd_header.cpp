@@ -6,8 +6,7 @@
 #include <cstdio>
 #include <set>
 
-#include "core/io/ply/ascii_values.h"
-#include "core/io/ply/ply_header.h"
+#include "core/io/base/ascii_values.h"
 
 namespace asbuilt::io {
 namespace {

@@ -7,8 +7,8 @@
 #include "core/io/pcd/pcd_field_layout.h"
 #include "core/io/pcd/pcd_format.h"
 #include "core/io/pcd/pcd_header.h"
-#include "core/io/ply/open_reader.h"
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/open_reader.h"
+#include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
 

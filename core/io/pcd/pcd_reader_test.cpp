@@ -6,7 +6,7 @@
 #include "core/io/base/endian.h"
 #include "core/io/pcd/lzf.h"
 #include "core/io/pcd/pcd_format.h"
-#include "core/io/ply/test_clouds.h"
+#include "tests/support/test_clouds.h"
 #include "tests/support/test_support.h"
 
 namespace asbuilt::io {

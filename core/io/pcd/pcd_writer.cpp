@@ -6,8 +6,8 @@
 #include "core/io/pcd/lzf.h"
 #include "core/io/pcd/pcd_format.h"
 #include "core/io/pcd/pcd_header.h"
-#include "core/io/ply/output_names.h"
-#include "core/io/ply/point_record_encoder.h"
+#include "core/io/base/output_names.h"
+#include "core/io/base/point_record_encoder.h"
 
 namespace asbuilt::io {
 namespace {

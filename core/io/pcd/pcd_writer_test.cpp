@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "core/io/pcd/pcd_format.h"
-#include "core/io/ply/point_record_encoder.h"
-#include "core/io/ply/test_clouds.h"
+#include "core/io/base/point_record_encoder.h"
+#include "tests/support/test_clouds.h"
 #include "tests/support/test_support.h"
 
 namespace asbuilt::io {

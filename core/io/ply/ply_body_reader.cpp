@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/io/base/endian.h"
-#include "core/io/ply/ascii_values.h"
+#include "core/io/base/ascii_values.h"
 
 namespace asbuilt::io {
 namespace {

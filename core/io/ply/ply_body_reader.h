@@ -12,7 +12,7 @@
 #include "core/io/base/file_reader.h"
 #include "core/io/ply/ply_header.h"
 #include "core/io/ply/ply_vertex_layout.h"
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
 

@@ -4,16 +4,10 @@
 #include <cctype>
 #include <charconv>
 
-#include "core/io/ply/ascii_values.h"
+#include "core/io/base/ascii_values.h"
 
 namespace asbuilt::io {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 // The rest of `line` after its first word, without surrounding blanks.
 std::string_view RestAfterKeyword(std::string_view line, std::string_view keyword) {
@@ -236,15 +230,6 @@ std::string_view PlyTypeName(ScalarType type) {
     case ScalarType::kFloat64: return "double";
   }
   return "double";
-}
-
-LengthUnit ParseLengthUnit(std::string_view name) {
-  const std::string n = Lower(name);
-  if (n == "metre" || n == "meter" || n == "metres" || n == "meters" || n == "m") return LengthUnit::kMetre;
-  if (n == "millimetre" || n == "millimeter" || n == "mm") return LengthUnit::kMillimetre;
-  if (n == "foot" || n == "feet" || n == "ft") return LengthUnit::kFoot;
-  if (n == "us_survey_foot" || n == "us-ft" || n == "ftus") return LengthUnit::kUsSurveyFoot;
-  return LengthUnit::kUnknown;
 }
 
 std::string FormatPlyHeader(const PlyHeader& header) {

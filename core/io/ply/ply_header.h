@@ -64,7 +64,5 @@ std::optional<ScalarType> ParsePlyType(std::string_view name);
 // integers: callers must not pass kInt64/kUInt64 (they get "double").
 std::string_view PlyTypeName(ScalarType type);
 
-// "metre", "mm", "us_survey_foot", ...; kUnknown for anything else.
-LengthUnit ParseLengthUnit(std::string_view name);
 
 }  // namespace asbuilt::io

@@ -2,12 +2,12 @@
 #include <string>
 
 #include "core/io/base/file_reader.h"
-#include "core/io/ply/open_reader.h"
+#include "core/io/base/open_reader.h"
 #include "core/io/ply/ply_body_reader.h"
 #include "core/io/ply/ply_format.h"
 #include "core/io/ply/ply_header.h"
 #include "core/io/ply/ply_vertex_layout.h"
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
 

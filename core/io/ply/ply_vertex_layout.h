@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/io/ply/ply_header.h"
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
 

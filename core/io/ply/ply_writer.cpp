@@ -2,10 +2,10 @@
 #include <vector>
 
 #include "core/io/base/file_writer.h"
-#include "core/io/ply/output_names.h"
+#include "core/io/base/output_names.h"
 #include "core/io/ply/ply_format.h"
 #include "core/io/ply/ply_header.h"
-#include "core/io/ply/point_record_encoder.h"
+#include "core/io/base/point_record_encoder.h"
 
 namespace asbuilt::io {
 namespace {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/io/ply/ply_format.h"
-#include "core/io/ply/test_clouds.h"
+#include "tests/support/test_clouds.h"
 #include "tests/support/test_support.h"
 
 namespace asbuilt::io {

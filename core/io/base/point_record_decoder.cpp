@@ -1,4 +1,4 @@
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "core/io/base/endian.h"
-#include "core/io/ply/huge_pages.h"
+#include "core/io/base/huge_pages.h"
 
 namespace asbuilt::io {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/io/ply/ascii_values.h"
+#include "core/io/base/ascii_values.h"
 
 #include <gtest/gtest.h>
 

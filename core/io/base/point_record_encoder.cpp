@@ -1,4 +1,4 @@
-#include "core/io/ply/point_record_encoder.h"
+#include "core/io/base/point_record_encoder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "core/io/ply/ascii_values.h"
+#include "core/io/base/ascii_values.h"
 
 namespace asbuilt::io {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/io/ply/open_reader.h"
+#include "core/io/base/open_reader.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "core/io/ply/point_record_decoder.h"
+#include "core/io/base/point_record_decoder.h"
 
 #include <gtest/gtest.h>
 

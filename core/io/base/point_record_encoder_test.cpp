@@ -1,4 +1,4 @@
-#include "core/io/ply/point_record_encoder.h"
+#include "core/io/base/point_record_encoder.h"
 
 #include <gtest/gtest.h>
 

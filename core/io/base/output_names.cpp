@@ -1,4 +1,4 @@
-#include "core/io/ply/output_names.h"
+#include "core/io/base/output_names.h"
 
 #include <cctype>
 

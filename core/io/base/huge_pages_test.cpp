@@ -1,4 +1,4 @@
-#include "core/io/ply/huge_pages.h"
+#include "core/io/base/huge_pages.h"
 
 #include <gtest/gtest.h>
 
