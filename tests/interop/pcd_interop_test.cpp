@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "core/io/pcd/pcd_format.h"
-#include "core/io/ply/test_clouds.h"
+#include "tests/support/test_clouds.h"
 #include "tests/interop/interop_clouds.h"
 #include "tests/support/test_support.h"
 

@@ -6,7 +6,7 @@
 #include <open3d/io/PointCloudIO.h>
 
 #include "core/io/ply/ply_format.h"
-#include "core/io/ply/test_clouds.h"
+#include "tests/support/test_clouds.h"
 #include "tests/interop/interop_clouds.h"
 #include "tests/support/test_support.h"
 
