@@ -150,4 +150,30 @@ void PointRecordEncoder::AppendAscii(size_t i, std::string& line) const {
   }
 }
 
+Status WriteEncodedPoints(const PointRecordEncoder& encoder, size_t n, bool ascii, FileWriter& out,
+                          const Progress& progress, std::string_view stage, const std::string& path) {
+  constexpr size_t kBatchPoints = 16384;
+  std::vector<uint8_t> records;
+  std::string text;
+  for (size_t begin = 0; begin < n && !out.failed(); begin += kBatchPoints) {
+    const size_t count = std::min(kBatchPoints, n - begin);
+    if (ascii) {
+      text.clear();
+      for (size_t i = begin; i < begin + count; ++i) {
+        encoder.AppendAscii(i, text);
+        text.push_back('\n');
+      }
+      out.Write(text);
+    } else {
+      records.resize(count * encoder.record_size());
+      encoder.EncodeRecords(begin, count, records.data());
+      out.Write(records.data(), records.size());
+    }
+    if (!progress.Update(stage, static_cast<double>(begin + count) / static_cast<double>(n))) {
+      return MakeError(ErrorCode::kCancelled, path + ": writing cancelled");
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace asbuilt::io

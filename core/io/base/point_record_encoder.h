@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "core/cloud/point_cloud.h"
+#include "core/common/progress.h"
+#include "core/io/base/file_writer.h"
 #include "core/io/base/point_record_decoder.h"
 
 namespace asbuilt::io {
@@ -47,6 +49,13 @@ class PointRecordEncoder {
   size_t record_size_ = 0;
   bool big_endian_ = false;
 };
+
+// Writes every point of `encoder`'s cloud to `out`, as text lines (ascii)
+// or interleaved binary records, in batches, reporting progress of `stage`.
+// kCancelled naming `path` when progress asks to stop; write errors stay in
+// `out` for its Commit() to report.
+Status WriteEncodedPoints(const PointRecordEncoder& encoder, size_t n, bool ascii, FileWriter& out,
+                          const Progress& progress, std::string_view stage, const std::string& path);
 
 // Colour component as 8 bit, rounded (multiples of 257 map exactly).
 inline uint8_t Color16To8(uint16_t c) { return static_cast<uint8_t>((c + 128u) / 257u); }

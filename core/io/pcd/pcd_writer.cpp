@@ -12,7 +12,6 @@
 namespace asbuilt::io {
 namespace {
 
-constexpr size_t kWriteBatchPoints = 16384;
 constexpr const char* kStage = "write pcd";
 
 std::vector<EncodedField> PcdOutputFields(const PointCloud& cloud, bool double_coordinates, PcdData data) {
@@ -129,25 +128,10 @@ Status WritePcd(const std::string& path, const PointCloud& cloud, const WriteOpt
   const size_t n = cloud.size();
   if (data == PcdData::kBinaryCompressed) {
     if (Status s = WriteCompressed(path, encoder, n, options, out); !s.ok()) return s;
-  } else {
-    std::vector<uint8_t> records;
-    std::string text;
-    for (size_t begin = 0; begin < n && !out.failed(); begin += kWriteBatchPoints) {
-      const size_t count = std::min(kWriteBatchPoints, n - begin);
-      if (data == PcdData::kAscii) {
-        text.clear();
-        for (size_t i = begin; i < begin + count; ++i) {
-          encoder.AppendAscii(i, text);
-          text.push_back('\n');
-        }
-        out.Write(text);
-      } else {
-        records.resize(count * encoder.record_size());
-        encoder.EncodeRecords(begin, count, records.data());
-        out.Write(records.data(), records.size());
-      }
-      if (!options.progress.Update(kStage, static_cast<double>(begin + count) / n)) return Cancelled(path);
-    }
+  } else if (Status s = WriteEncodedPoints(encoder, n, data == PcdData::kAscii, out, options.progress,
+                                           kStage, path);
+             !s.ok()) {
+    return s;
   }
   return out.Commit();
 }

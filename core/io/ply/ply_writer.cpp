@@ -10,7 +10,6 @@
 namespace asbuilt::io {
 namespace {
 
-constexpr size_t kWriteBatchPoints = 16384;
 constexpr const char* kStage = "write ply";
 
 std::vector<EncodedField> PlyOutputFields(const PointCloud& cloud, bool double_coordinates) {
@@ -65,10 +64,6 @@ PlyHeader MakeHeader(const PointCloud& cloud, PlyEncoding encoding,
   return header;
 }
 
-Status Cancelled(const std::string& path) {
-  return MakeError(ErrorCode::kCancelled, path + ": writing cancelled");
-}
-
 }  // namespace
 
 Status WritePly(const std::string& path, const PointCloud& cloud, const WriteOptions& options) {
@@ -94,24 +89,10 @@ Status WritePly(const std::string& path, const PointCloud& cloud, const WriteOpt
   FileWriter& out = **created;
   out.Write(FormatPlyHeader(MakeHeader(cloud, encoding, encoder.fields())));
 
-  const size_t n = cloud.size();
-  std::vector<uint8_t> records;
-  std::string text;
-  for (size_t begin = 0; begin < n && !out.failed(); begin += kWriteBatchPoints) {
-    const size_t count = std::min(kWriteBatchPoints, n - begin);
-    if (encoding == PlyEncoding::kAscii) {
-      text.clear();
-      for (size_t i = begin; i < begin + count; ++i) {
-        encoder.AppendAscii(i, text);
-        text.push_back('\n');
-      }
-      out.Write(text);
-    } else {
-      records.resize(count * encoder.record_size());
-      encoder.EncodeRecords(begin, count, records.data());
-      out.Write(records.data(), records.size());
-    }
-    if (!options.progress.Update(kStage, static_cast<double>(begin + count) / n)) return Cancelled(path);
+  if (Status s = WriteEncodedPoints(encoder, cloud.size(), encoding == PlyEncoding::kAscii, out,
+                                    options.progress, kStage, path);
+      !s.ok()) {
+    return s;
   }
   return out.Commit();
 }
