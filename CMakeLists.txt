@@ -32,6 +32,12 @@ include(AsBuiltModule)
 enable_testing()
 
 add_subdirectory(core)
+# The API, the job server and the clients (issue 3 onwards).
+foreach(dir proto server clients)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(tools)
 if(ASBUILT_BUILD_TESTS)
   add_subdirectory(tests)

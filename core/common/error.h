@@ -12,6 +12,11 @@ namespace asbuilt {
 
 enum class ErrorCode {
   kInvalidArgument,    // a parameter is absurd (names the parameter)
+  kAlreadyExists,      // an id or name that must be new is taken
+  kFailedPrecondition, // the request is valid but not now / not for this input (wrong dataset kind)
+  kResourceExhausted,  // a size limit or quota
+  kUnauthenticated,    // missing or bad credentials
+  kPermissionDenied,   // credentials fine, not allowed
   kInvalidData,        // input data is malformed (bad file, NaN, too few points)
   kUnsupportedFormat,  // recognised but not supported (LAZ, E57, ...)
   kNotFound,           // a file or entity does not exist
