@@ -1,5 +1,6 @@
 #include "core/io/las/las_point_decoder.h"
 
+#include "core/io/base/huge_pages.h"
 #include "core/io/las/las_fields.h"
 
 namespace asbuilt::io::las {
@@ -19,6 +20,8 @@ inline void Put(uint8_t* base, size_t i, T v) {
 uint8_t* LasPointDecoder::AddField(PointCloud& cloud, const LasFieldSpec& spec, size_t n,
                                    std::vector<std::string>& kept) {
   ScalarField& f = cloud.AddField(std::string(spec.name), spec.type);
+  f.Reserve(n);
+  AdviseHugePages(f.RawAt(0), n * f.element_size());
   f.Resize(n);
   kept.emplace_back(spec.name);
   return f.RawAt(0);
@@ -31,16 +34,25 @@ LasPointDecoder::LasPointDecoder(const LasPointLayout& layout,
                                  size_t n, std::vector<std::string>& kept,
                                  std::vector<std::string>& warnings)
     : layout_(layout), scale_(scale), offset_(offset) {
+  // Huge pages before the first touch: filling ~15 channels of a 10M-point
+  // cloud with 4 KiB page faults costs more than decoding the records.
   cloud.Reserve(n);
+  AdviseHugePages(cloud.positions());
   // Destination pointers into field data stay valid as fields are added
   // (a ScalarField moves its buffer), but reserving avoids even the moves.
   cloud.extra_fields().reserve(cloud.extra_fields().size() + std::size(kAllRecordFields) +
                                extra.size());
+  cloud.intensity().reserve(n);
+  AdviseHugePages(cloud.intensity());
   cloud.intensity().resize(n);
+  cloud.labels().reserve(n);
+  AdviseHugePages(cloud.labels());
   cloud.labels().resize(n);
   intensity_ = cloud.intensity().data();
   labels_ = cloud.labels().data();
   if (layout.rgb_offset >= 0) {
+    cloud.colors().reserve(n);
+    AdviseHugePages(cloud.colors());
     cloud.colors().resize(n);
     colors_ = cloud.colors().data();
   }
