@@ -114,6 +114,7 @@ void NormalBenchmarks(PointCloud cloud, int threads, const char* order) {
   NormalOptions knn;
   knn.neighborhood.mode = NeighborhoodOptions::Mode::kKnn;
   knn.neighborhood.k = 30;
+  knn.model = NormalModel::kPlane;  // the same estimator as PCL and Open3D
   knn.threads = threads;
   NormalReport rep;
   const double ours_knn = Seconds([&] {
@@ -142,7 +143,7 @@ void NormalBenchmarks(PointCloud cloud, int threads, const char* order) {
              100 * Agreement(ours_normals, pcl_normals));
   fmt::print("| Open3D EstimateNormals KNN 30 | {:.2f} | {:.2f}x | {:.2f} % |\n", o3d, o3d / ours_knn,
              100 * Agreement(ours_normals, o3d_normals));
-  fmt::print("| AsBuilt auto radius ({:.1f} mm, {:.0f} neighbours on average) | {:.2f} | - | - |\n",
+  fmt::print("| AsBuilt default (auto radius from density and noise, cloud-wide {:.1f} mm, {:.0f} neighbours on average; quadric) | {:.2f} | - | - |\n",
              1000 * rep.radius, rep.mean_neighbors, ours_auto);
 }
 

@@ -8,3 +8,6 @@ asbuilt_warnings(asbuilt_test_support)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt")
   add_subdirectory(interop)
 endif()
+
+# Accuracy of algorithms against generated ground truth.
+add_subdirectory(accuracy)

@@ -24,6 +24,10 @@ struct NeighborhoodOptions {
   // grows to this many nearest points instead of leaving the point without a
   // normal. 0 disables the fallback.
   int sparse_fallback_k = 12;
+  // kAuto only: each point's radius also follows its local density (16
+  // nearest), never dropping below the cloud-wide radius. Scans are dense
+  // near the station and sparse far away; one radius fits neither end.
+  bool adapt_to_local_density = true;
   // Target angular standard error of a PCA normal for kAuto, in degrees.
   double target_normal_error_deg = 1.0;
 };

@@ -2,12 +2,14 @@
 
 #include <atomic>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <vector>
 
 #include "core/common/parallel_for.h"
 #include "core/geometry/finite_check.h"
 #include "core/geometry/local_pca.h"
+#include "core/geometry/local_quadric.h"
 
 namespace asbuilt {
 
@@ -63,6 +65,8 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
   const int fallback_k = nb.mode == Mode::kAuto ? nb.sparse_fallback_k : 0;
   std::atomic<uint64_t> neighbor_total{0};
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  const bool adaptive = nb.mode == Mode::kAuto && nb.adapt_to_local_density;
+  const bool quadric = options.model == NormalModel::kQuadric;
   const bool ok = ParallelFor(n, 2048, options.threads, [&](size_t begin, size_t end, int) {
     std::vector<uint32_t> idx;
     std::vector<float> d2;
@@ -72,7 +76,19 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
     size_t local_fallback = 0;
     uint64_t local_neighbors = 0;
     for (size_t i = begin; i < end; ++i) {
-      tree.RadiusKnn(pts[i], radius, cap, idx, d2);
+      float r_i = radius;
+      if (adaptive) {
+        // Local spacing from the 16 nearest (as EstimateCloudScale does), so
+        // sparse parts (far from the station, grazing walls) get the radius
+        // their density needs; never below the cloud-wide radius.
+        tree.Knn(pts[i], 17, idx, d2);
+        if (idx.size() == 17) {
+          const CloudScale local{std::sqrt(static_cast<double>(d2.back()) * std::numbers::pi / 16.0),
+                                 report.scale.noise, 0};
+          r_i = std::max(radius, static_cast<float>(AutoRadius(local, nb.target_normal_error_deg)));
+        }
+      }
+      tree.RadiusKnn(pts[i], r_i, cap, idx, d2);
       if (fallback_k > 0 && static_cast<int>(idx.size()) < fallback_k) {
         tree.Knn(pts[i], fallback_k, idx, d2);
         ++local_fallback;
@@ -87,6 +103,16 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
         continue;
       }
       Eigen::Vector3f normal = pca.normal;
+      if (quadric) {
+        // The quadric's tangent plane at the point itself: unbiased where the
+        // neighbourhood is one-sided on a curved surface (a pipe seen from
+        // one side), where the PCA plane tilts.
+        const LocalQuadric q = FitLocalQuadric(pts, idx, pts[i], pca);
+        if (q.valid) {
+          const Eigen::Vector3d nl(-q.coefficients[3], -q.coefficients[4], 1.0);
+          normal = (q.frame * nl.normalized()).cast<float>();
+        }
+      }
       if (viewpoint) {
         if (normal.dot(*viewpoint - pts[i]) < 0.0f) normal = -normal;
       } else {

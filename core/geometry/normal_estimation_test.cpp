@@ -21,6 +21,7 @@ TEST(NormalEstimation, MatchesBruteForcePcaWithKnn) {
   NormalOptions opt;
   opt.neighborhood.mode = NeighborhoodOptions::Mode::kKnn;
   opt.neighborhood.k = 12;
+  opt.model = NormalModel::kPlane;
   auto rep = EstimateNormals(cloud, opt);
   ASSERT_TRUE(rep.ok()) << rep.error().ToString();
   EXPECT_EQ(rep->invalid, 0u);
@@ -126,24 +127,68 @@ namespace {
 
 TEST(NormalEstimation, SparsePartsOfAScanStillGetNormals) {
   // A dense patch next to a sparse one (density falls with range in a scan):
-  // the auto radius follows the dense median, the sparse part falls back to
-  // its nearest neighbours instead of being left without normals.
+  // the cloud-wide radius follows the dense median; the sparse part gets a
+  // radius from its own density (or, with that off, falls back to its
+  // nearest neighbours) instead of being left without normals.
   PointCloud cloud = testing::PlaneGrid(200, 200, 0.005, 0.0005, 1);
   PointCloud sparse = testing::PlaneGrid(20, 20, 0.05, 0.0005, 2, Eigen::Vector3d(2.0, 0, 0));
   for (size_t i = 0; i < sparse.size(); ++i) cloud.AddGlobal(sparse.GlobalPosition(i));
   auto rep = EstimateNormals(cloud);
   ASSERT_TRUE(rep.ok());
   EXPECT_EQ(rep->invalid, 0u);
-  EXPECT_GE(rep->sparse_fallback, sparse.size());
+  EXPECT_EQ(rep->sparse_fallback, 0u);  // the local radius already holds enough
   for (size_t i = cloud.size() - sparse.size(); i < cloud.size(); ++i) {
     ASSERT_TRUE(cloud.normals()[i].allFinite());
     EXPECT_GT(std::abs(cloud.normals()[i].z()), 0.99f);
   }
-  NormalOptions strict;
+  NormalOptions fixed_radius;
+  fixed_radius.neighborhood.adapt_to_local_density = false;
+  auto fallback_rep = EstimateNormals(cloud, fixed_radius);
+  ASSERT_TRUE(fallback_rep.ok());
+  EXPECT_EQ(fallback_rep->invalid, 0u);
+  EXPECT_GE(fallback_rep->sparse_fallback, sparse.size());
+  NormalOptions strict = fixed_radius;
   strict.neighborhood.sparse_fallback_k = 0;
   auto strict_rep = EstimateNormals(cloud, strict);
   ASSERT_TRUE(strict_rep.ok());
   EXPECT_GE(strict_rep->invalid, sparse.size());
+}
+
+}  // namespace
+}  // namespace asbuilt
+
+namespace asbuilt {
+namespace {
+
+TEST(NormalEstimation, QuadricModelFollowsAPipeSeenFromOneSide) {
+  // The front half of a 40 mm-radius pipe, 4 mm spacing, 0.5 mm noise: near
+  // the silhouette every neighbourhood is one-sided and the PCA plane tilts.
+  PointCloud pipe;
+  testing::TestRng rng(8);
+  const double r = 0.04;
+  for (int i = 0; i < 20000; ++i) {
+    const double t = rng.Uniform(-M_PI / 2, M_PI / 2), z = rng.Uniform(0, 0.5);
+    const double rr = r + 0.0005 * rng.Normal();
+    pipe.AddGlobal({rr * std::cos(t), rr * std::sin(t), z});
+  }
+  auto median_error = [&](NormalModel model) {
+    PointCloud c = pipe;
+    NormalOptions opt;
+    opt.model = model;
+    EXPECT_TRUE(EstimateNormals(c, opt).ok());
+    std::vector<double> e;
+    for (size_t i = 0; i < c.size(); ++i) {
+      const Eigen::Vector3f p = c.positions()[i];
+      if (p.z() < 0.05f || p.z() > 0.45f) continue;  // ends are one-sided along z too
+      e.push_back(AngleDeg(c.normals()[i], Eigen::Vector3f(p.x(), p.y(), 0)));
+    }
+    std::nth_element(e.begin(), e.begin() + e.size() * 9 / 10, e.end());
+    return e[e.size() * 9 / 10];  // 90th percentile
+  };
+  const double plane = median_error(NormalModel::kPlane);
+  const double quadric = median_error(NormalModel::kQuadric);
+  EXPECT_LT(quadric, 3.0);
+  EXPECT_LT(quadric, plane);
 }
 
 }  // namespace
