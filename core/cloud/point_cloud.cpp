@@ -1,4 +1,5 @@
 #include "core/cloud/point_cloud.h"
+#include "core/common/ascii_text.h"
 
 #include <cctype>
 #include <cmath>
@@ -18,12 +19,17 @@ std::string_view LengthUnitName(LengthUnit unit) {
 }
 
 LengthUnit ParseLengthUnit(std::string_view name) {
-  std::string n(name);
-  for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // Names as PLY/PCD comments, LAS WKT UNIT[...] and users write them.
+  const std::string n = AsciiLower(TrimAsciiSpace(name));
   if (n == "metre" || n == "meter" || n == "metres" || n == "meters" || n == "m") return LengthUnit::kMetre;
   if (n == "millimetre" || n == "millimeter" || n == "mm") return LengthUnit::kMillimetre;
-  if (n == "foot" || n == "feet" || n == "ft") return LengthUnit::kFoot;
-  if (n == "us_survey_foot" || n == "us-ft" || n == "ftus") return LengthUnit::kUsSurveyFoot;
+  if (n == "us survey foot" || n == "us_survey_foot" || n == "foot_us" || n == "us foot" ||
+      n == "foot us" || n == "us-ft" || n == "ftus") {
+    return LengthUnit::kUsSurveyFoot;
+  }
+  if (n == "foot" || n == "feet" || n == "ft" || n == "international foot" || n == "foot_international") {
+    return LengthUnit::kFoot;
+  }
   return LengthUnit::kUnknown;
 }
 

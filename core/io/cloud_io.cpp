@@ -1,4 +1,5 @@
 #include "core/io/cloud_io.h"
+#include "core/common/ascii_text.h"
 
 #include <algorithm>
 #include <cctype>
@@ -13,13 +14,6 @@
 namespace asbuilt::io {
 
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
 
 bool StartsWith(const std::string& data, std::string_view prefix) {
   return data.size() >= prefix.size() && std::memcmp(data.data(), prefix.data(), prefix.size()) == 0;
@@ -74,7 +68,7 @@ CloudFormat CloudFormatFromExtension(std::string_view path) {
   if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash)) {
     return CloudFormat::kUnknown;
   }
-  const std::string ext = Lower(path.substr(dot + 1));
+  const std::string ext = AsciiLower(path.substr(dot + 1));
   if (ext == "ply") return CloudFormat::kPly;
   if (ext == "pcd") return CloudFormat::kPcd;
   if (ext == "las") return CloudFormat::kLas;

@@ -1,4 +1,5 @@
 #include "core/io/las/las_crs.h"
+#include "core/common/ascii_text.h"
 
 #include <algorithm>
 #include <cctype>
@@ -16,35 +17,6 @@ std::string PayloadText(const LasVlr& vlr) {
     s.pop_back();
   }
   return s;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-LengthUnit UnitFromName(std::string_view name) {
-  const std::string n = Lower(name);
-  if (n == "metre" || n == "meter" || n == "metres" || n == "meters" || n == "m") {
-    return LengthUnit::kMetre;
-  }
-  if (n == "millimetre" || n == "millimeter" || n == "mm") return LengthUnit::kMillimetre;
-  if (n == "us survey foot" || n == "us_survey_foot" || n == "foot_us" || n == "us foot" ||
-      n == "foot us") {
-    return LengthUnit::kUsSurveyFoot;
-  }
-  if (n == "foot" || n == "international foot" || n == "foot_international" || n == "ft" ||
-      n == "feet") {
-    return LengthUnit::kFoot;
-  }
-  return LengthUnit::kUnknown;
 }
 
 CoordinateSystem FromGeoKeys(const LasVlr& vlr, std::vector<std::string>& warnings) {
@@ -69,7 +41,7 @@ CoordinateSystem FromAsBuilt(const LasVlr& vlr) {
   const size_t nl = text.find('\n');
   CoordinateSystem frame;
   const std::string_view unit = std::string_view(text).substr(0, nl);
-  frame.unit = UnitFromName(unit);
+  frame.unit = ParseLengthUnit(unit);
   if (nl != std::string::npos) {
     frame.crs = text.substr(nl + 1);
     while (!frame.crs.empty() && frame.crs.back() == '\0') frame.crs.pop_back();
@@ -109,8 +81,8 @@ CoordinateSystem CrsFromVlrs(std::span<const LasVlr> vlrs, const LasHeader& head
 }
 
 std::optional<int> ParseEpsg(std::string_view crs) {
-  crs = Trim(crs);
-  if (crs.size() < 6 || Lower(crs.substr(0, 5)) != "epsg:") return std::nullopt;
+  crs = TrimAsciiSpace(crs);
+  if (crs.size() < 6 || AsciiLower(crs.substr(0, 5)) != "epsg:") return std::nullopt;
   const std::string_view digits = crs.substr(5);
   int code = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), code);
@@ -119,7 +91,7 @@ std::optional<int> ParseEpsg(std::string_view crs) {
 }
 
 bool LooksLikeWkt(std::string_view crs) {
-  crs = Trim(crs);
+  crs = TrimAsciiSpace(crs);
   size_t i = 0;
   while (i < crs.size() && (std::isupper(static_cast<unsigned char>(crs[i])) || crs[i] == '_' ||
                             std::isdigit(static_cast<unsigned char>(crs[i])))) {
@@ -129,7 +101,7 @@ bool LooksLikeWkt(std::string_view crs) {
 }
 
 LengthUnit UnitFromWkt(std::string_view wkt) {
-  wkt = Trim(wkt);
+  wkt = TrimAsciiSpace(wkt);
   if (wkt.starts_with("GEOGCS") || wkt.starts_with("GEOGCRS") || wkt.starts_with("GEODCRS") ||
       wkt.starts_with("GEOGRAPHICCRS")) {
     return LengthUnit::kUnknown;
@@ -139,7 +111,7 @@ LengthUnit UnitFromWkt(std::string_view wkt) {
   const size_t open = wkt.find('"', at);
   const size_t close = open == std::string_view::npos ? open : wkt.find('"', open + 1);
   if (close == std::string_view::npos) return LengthUnit::kUnknown;
-  return UnitFromName(wkt.substr(open + 1, close - open - 1));
+  return ParseLengthUnit(wkt.substr(open + 1, close - open - 1));
 }
 
 namespace {

@@ -1,4 +1,5 @@
 #include "core/io/pcd/pcd_field_layout.h"
+#include "core/common/ascii_text.h"
 
 #include <array>
 #include <cctype>
@@ -6,12 +7,6 @@
 
 namespace asbuilt::io {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::optional<PointTarget> TargetOf(std::string_view lower) {
   struct Entry { std::string_view name; PointTarget target; };
@@ -55,7 +50,7 @@ Result<PcdLayout> MakePcdLayout(const PcdHeader& header, const FileReader& reade
     const size_t first_value = value_index;
     value_index += f.count;
     if (f.name == "_") continue;  // padding
-    const auto target = TargetOf(Lower(f.name));
+    const auto target = TargetOf(AsciiLower(f.name));
     const bool is_position =
         target && (*target == PointTarget::kX || *target == PointTarget::kY || *target == PointTarget::kZ);
     if (is_position && f.count != 1) {

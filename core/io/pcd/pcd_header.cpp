@@ -1,4 +1,5 @@
 #include "core/io/pcd/pcd_header.h"
+#include "core/common/ascii_text.h"
 
 #include <algorithm>
 #include <cctype>
@@ -17,13 +18,6 @@ std::string Upper(std::string_view s) {
   return out;
 }
 
-std::string_view Trim(std::string_view s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
 class HeaderParser {
  public:
   explicit HeaderParser(FileReader& reader) : reader_(reader) {}
@@ -32,10 +26,10 @@ class HeaderParser {
     std::string line;
     for (;;) {
       if (Status s = NextLine(line); !s.ok()) return s.error();
-      const std::string_view trimmed = Trim(line);
+      const std::string_view trimmed = TrimAsciiSpace(line);
       if (trimmed.empty()) continue;
       if (trimmed.front() == '#') {
-        ParseComment(Trim(trimmed.substr(1)));
+        ParseComment(TrimAsciiSpace(trimmed.substr(1)));
         continue;
       }
       SplitAsciiTokens(trimmed, tokens_);
@@ -94,9 +88,9 @@ class HeaderParser {
 
   void ParseComment(std::string_view text) {
     if (text.rfind("crs ", 0) == 0) {
-      header_.coordinate_system.crs = std::string(Trim(text.substr(4)));
+      header_.coordinate_system.crs = std::string(TrimAsciiSpace(text.substr(4)));
     } else if (text.rfind("units ", 0) == 0) {
-      header_.coordinate_system.unit = ParseLengthUnit(Trim(text.substr(6)));
+      header_.coordinate_system.unit = ParseLengthUnit(TrimAsciiSpace(text.substr(6)));
     } else {
       header_.comments.emplace_back(text);
     }

@@ -1,4 +1,5 @@
 #include "core/io/ply/ply_vertex_layout.h"
+#include "core/common/ascii_text.h"
 
 #include <array>
 #include <cctype>
@@ -6,12 +7,6 @@
 
 namespace asbuilt::io {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 // Names other programs use for the channels we know (CloudCompare writes
 // scalar_*, MeshLab diffuse_*, Open3D/PCL the short ones).
@@ -71,7 +66,7 @@ Result<PlyVertexLayout> MakePlyVertexLayout(const PlyElement& vertex, const File
     }
     DecodedField f;
     f.type = p.type;
-    const auto target = TargetOf(Lower(p.name));
+    const auto target = TargetOf(AsciiLower(p.name));
     if (target && !used[static_cast<size_t>(*target)]) {
       f.target = *target;
       used[static_cast<size_t>(*target)] = true;

@@ -1,4 +1,5 @@
 #include "core/io/text/text_columns.h"
+#include "core/common/ascii_text.h"
 
 #include <array>
 #include <cctype>
@@ -15,12 +16,6 @@ std::string Normalize(std::string_view name) {
   if (name.starts_with("//")) name.remove_prefix(2);
   while (!name.empty() && blank(name.front())) name.remove_prefix(1);
   return std::string(name);
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 
 struct Alias {
@@ -57,7 +52,7 @@ constexpr Alias kAliases[] = {
 Column ResolveColumnName(std::string_view raw) {
   const std::string name = Normalize(raw);
   if (name.empty()) return {ColumnRole::kSkip, ""};
-  const std::string lower = Lower(name);
+  const std::string lower = AsciiLower(name);
   for (const auto& a : kAliases) {
     if (a.name == lower) {
       return {a.role, a.role == ColumnRole::kSkip ? "_" : std::string(RoleName(a.role))};

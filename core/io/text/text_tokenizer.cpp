@@ -1,4 +1,5 @@
 #include "core/io/text/text_tokenizer.h"
+#include "core/common/ascii_text.h"
 
 #include <charconv>
 
@@ -7,33 +8,28 @@ namespace asbuilt::io::text {
 namespace {
 inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-std::string_view TrimBlanks(std::string_view s) {
-  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
-  return s;
-}
 }  // namespace
 
 bool IsCommentLine(std::string_view line) {
-  line = TrimBlanks(line);
+  line = TrimAsciiSpace(line);
   return line.starts_with('#') || line.starts_with("//");
 }
 
 bool IsSkippableLine(std::string_view line) {
-  return TrimBlanks(line).empty() || IsCommentLine(line);
+  return TrimAsciiSpace(line).empty() || IsCommentLine(line);
 }
 
 std::string_view CommentBody(std::string_view line) {
-  line = TrimBlanks(line);
+  line = TrimAsciiSpace(line);
   if (line.starts_with('#')) line.remove_prefix(1);
   else if (line.starts_with("//")) line.remove_prefix(2);
-  return TrimBlanks(line);
+  return TrimAsciiSpace(line);
 }
 
 char DetectDelimiter(std::string_view line) {
   if (line.find(';') != std::string_view::npos) return ';';
   if (line.find(',') != std::string_view::npos) return ',';
-  if (TrimBlanks(line).find('\t') != std::string_view::npos) {
+  if (TrimAsciiSpace(line).find('\t') != std::string_view::npos) {
     // Tabs mixed with runs of spaces ("1 \t 2") still split on the tab.
     return '\t';
   }
@@ -42,7 +38,7 @@ char DetectDelimiter(std::string_view line) {
 
 void SplitFields(std::string_view line, char delimiter, std::vector<std::string_view>& fields) {
   fields.clear();
-  line = TrimBlanks(line);
+  line = TrimAsciiSpace(line);
   if (line.empty()) return;
   if (delimiter == kBlank) {
     size_t i = 0;
@@ -59,12 +55,12 @@ void SplitFields(std::string_view line, char delimiter, std::vector<std::string_
   for (;;) {
     const size_t at = line.find(delimiter, start);
     if (at == std::string_view::npos) {
-      const std::string_view last = TrimBlanks(line.substr(start));
+      const std::string_view last = TrimAsciiSpace(line.substr(start));
       // "1,2,3," ends with a delimiter: no empty fourth field.
       if (!(last.empty() && start > 0)) fields.push_back(last);
       return;
     }
-    fields.push_back(TrimBlanks(line.substr(start, at - start)));
+    fields.push_back(TrimAsciiSpace(line.substr(start, at - start)));
     start = at + 1;
   }
 }
