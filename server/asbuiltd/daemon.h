@@ -1,0 +1,34 @@
+// The server process: serves the API on one address until SIGTERM or SIGINT,
+// then stops accepting calls, lets the ones in flight finish (bounded) and
+// returns.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+
+#include "server/api/listen_address.h"
+
+namespace asbuilt::daemon {
+
+struct DaemonOptions {
+  api::ListenAddress listen;          // port 0: an ephemeral port
+  std::filesystem::path data_dir;     // exists (PrepareDataDir)
+  int jobs = 1;                       // jobs run at once
+  int threads_per_job = 0;            // 0 = the machine's cores / jobs
+  std::chrono::seconds shutdown_grace{10};  // in-flight calls get this long after a signal
+};
+
+// Exit codes of asbuiltd.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // could not start (address in use, data directory) or failed
+inline constexpr int kExitUsage = 2;    // bad flags
+
+// Blocks SIGTERM and SIGINT for the whole process (call before any thread
+// starts, so every thread inherits the mask and the signals reach sigwait).
+void BlockShutdownSignals();
+
+// Serves until a shutdown signal; prints "listening on HOST:PORT" (the port
+// actually bound) on stdout once the server accepts calls. Returns an exit code.
+int RunDaemon(const DaemonOptions& options);
+
+}  // namespace asbuilt::daemon

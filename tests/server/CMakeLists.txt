@@ -1,0 +1,15 @@
+# Integration tests of the server as a user runs it: the real asbuiltd binary
+# started as a child process on an ephemeral loopback port, driven by a real
+# gRPC client.
+if(NOT TARGET asbuiltd)
+  return()
+endif()
+file(GLOB server_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(asbuilt_server_integration_tests ${server_test_sources})
+target_link_libraries(asbuilt_server_integration_tests PRIVATE
+  asbuilt::server_api asbuilt_test_support GTest::gtest_main)
+target_compile_definitions(asbuilt_server_integration_tests PRIVATE
+  ASBUILTD_PATH="$<TARGET_FILE:asbuiltd>")
+add_dependencies(asbuilt_server_integration_tests asbuiltd)
+asbuilt_warnings(asbuilt_server_integration_tests)
+gtest_discover_tests(asbuilt_server_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
