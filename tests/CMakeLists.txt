@@ -11,3 +11,7 @@ endif()
 
 # Accuracy of algorithms against generated ground truth.
 add_subdirectory(accuracy)
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt")
+  add_subdirectory(server)
+endif()
