@@ -16,7 +16,8 @@
 
 #include "server/api/version.h"
 #include "server/asbuiltd/daemon.h"
-#include "server/asbuiltd/data_dir.h"
+#include "server/storage/data_directory.h"
+#include "server/storage/sqlite_metadata_store.h"
 
 namespace {
 
@@ -74,9 +75,9 @@ int main(int argc, char** argv) {
   options.jobs = flags.jobs;
   options.threads_per_job = flags.threads_per_job;
   if (flags.data_dir.empty()) {
-    asbuilt::Result<std::filesystem::path> fallback = DefaultDataDir();
+    asbuilt::Result<std::filesystem::path> fallback = asbuilt::storage::DataDirectory::DefaultRoot();
     if (!fallback.ok()) {
-      spdlog::error("{}", fallback.error().message);
+      spdlog::error("{} (give --data-dir)", fallback.error().message);
       return kExitUsage;
     }
     options.data_dir = *fallback;
@@ -88,8 +89,17 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
-  if (asbuilt::Status prepared = PrepareDataDir(options.data_dir); !prepared.ok()) {
-    spdlog::error("{}", prepared.error().message);
+  // The data directory is held (flock) for the whole life of the process,
+  // so two servers never share one; its database is created or migrated
+  // now, so a broken or newer-schema store stops the server at start-up.
+  auto data_dir = asbuilt::storage::DataDirectory::Open(options.data_dir);
+  if (!data_dir.ok()) {
+    spdlog::error("--data-dir {}: {}", options.data_dir.string(), data_dir.error().message);
+    return kExitFailure;
+  }
+  auto metadata = asbuilt::storage::SqliteMetadataStore::Open((*data_dir)->database_path());
+  if (!metadata.ok()) {
+    spdlog::error("{}: {}", (*data_dir)->database_path().string(), metadata.error().message);
     return kExitFailure;
   }
   return RunDaemon(options);

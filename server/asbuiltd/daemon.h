@@ -12,7 +12,7 @@ namespace asbuilt::daemon {
 
 struct DaemonOptions {
   api::ListenAddress listen;          // port 0: an ephemeral port
-  std::filesystem::path data_dir;     // exists (PrepareDataDir)
+  std::filesystem::path data_dir;     // opened and locked by the caller (storage::DataDirectory)
   int jobs = 1;                       // jobs run at once
   int threads_per_job = 0;            // 0 = the machine's cores / jobs
   std::chrono::seconds shutdown_grace{10};  // in-flight calls get this long after a signal

@@ -177,11 +177,22 @@ TEST_F(Asbuiltd, SecondServerOnABusyPortFailsToStartWithExitCode1) {
 TEST_F(Asbuiltd, DataDirThatIsAFileFailsToStartWithExitCode1) {
   WriteFile(dir_.File("not-a-dir"), "x");
   EXPECT_EQ(RunToExit({"--listen", "127.0.0.1:0", "--data-dir", dir_.File("not-a-dir")}), 1);
-  EXPECT_NE(stderr_.find("data directory " + dir_.File("not-a-dir")), std::string::npos) << stderr_;
+  EXPECT_NE(stderr_.find("--data-dir " + dir_.File("not-a-dir")), std::string::npos) << stderr_;
   EXPECT_NE(stderr_.find("not a directory"), std::string::npos) << stderr_;
 
   EXPECT_EQ(RunToExit({"--listen", "127.0.0.1:0", "--data-dir", dir_.File("not-a-dir") + "/below"}), 1);
-  EXPECT_NE(stderr_.find("cannot create it"), std::string::npos) << stderr_;
+  EXPECT_NE(stderr_.find("cannot create directory"), std::string::npos) << stderr_;
+}
+
+TEST_F(Asbuiltd, SecondServerOnTheSameDataDirIsRefused) {
+  const std::string data = dir_.File("shared-data");
+  std::unique_ptr<DaemonProcess> first = Start({"--listen", "127.0.0.1:0", "--data-dir", data});
+  ASSERT_TRUE(first->ReadLine(kStartTimeout).has_value()) << first->Stderr();
+  EXPECT_EQ(RunToExit({"--listen", "127.0.0.1:0", "--data-dir", data}), 1);
+  EXPECT_NE(stderr_.find("in use by another server"), std::string::npos) << stderr_;
+  EXPECT_TRUE(fs::exists(fs::path(data) / "db"));  // the first one's store is there
+  first->Signal(SIGTERM);
+  EXPECT_EQ(first->Wait(kExitTimeout), std::optional<int>(0));
 }
 
 TEST_F(Asbuiltd, DefaultDataDirFollowsXdgDataHome) {
