@@ -78,7 +78,7 @@ Result<CloudScale> EstimateCloudScale(const PointCloud& cloud, const KdTree& tre
     std::vector<uint32_t> idx;
     std::vector<float> d2;
     for (size_t s = b; s < e; ++s) {
-      tree.RadiusKnn(pts[sample[s]], radius, 256, idx, d2);
+      tree.RadiusCapped(pts[sample[s]], radius, 256, idx, d2);
       if (idx.size() < 16) continue;
       const LocalPca pca = ComputeLocalPca(pts, idx, pts[sample[s]]);
       const LocalQuadric quadric = FitLocalQuadric(pts, idx, pts[sample[s]], pca);

@@ -116,6 +116,25 @@ void KdTree::RadiusKnn(const Eigen::Vector3f& query, float radius, int max_k,
   sq_distances.resize(result.size());
 }
 
+void KdTree::RadiusCapped(const Eigen::Vector3f& query, float radius, int max_k,
+                          std::vector<uint32_t>& indices, std::vector<float>& sq_distances) const {
+  // Unbounded radius: every point would be collected first; k nearest instead.
+  if (!std::isfinite(radius)) return RadiusKnn(query, radius, max_k, indices, sq_distances);
+  Radius(query, radius, indices, sq_distances);
+  const size_t cap = static_cast<size_t>(std::max(max_k, 0));
+  if (indices.size() <= cap) return;
+  // Keep the cap nearest: select on (distance, index) pairs.
+  std::vector<std::pair<float, uint32_t>> pairs(indices.size());
+  for (size_t i = 0; i < indices.size(); ++i) pairs[i] = {sq_distances[i], indices[i]};
+  std::nth_element(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(cap), pairs.end());
+  indices.resize(cap);
+  sq_distances.resize(cap);
+  for (size_t i = 0; i < cap; ++i) {
+    sq_distances[i] = pairs[i].first;
+    indices[i] = pairs[i].second;
+  }
+}
+
 void KdTree::Radius(const Eigen::Vector3f& query, float radius, std::vector<uint32_t>& indices,
                     std::vector<float>& sq_distances) const {
   indices.clear();

@@ -28,6 +28,10 @@ class KdTree {
   // All points with distance <= radius, in no particular order.
   void Radius(const Eigen::Vector3f& query, float radius, std::vector<uint32_t>& indices,
               std::vector<float>& sq_distances) const;
+  // At most max_k nearest points with distance <= radius, in no particular
+  // order: the fast query for per-point statistics (PCA needs no order).
+  void RadiusCapped(const Eigen::Vector3f& query, float radius, int max_k,
+                    std::vector<uint32_t>& indices, std::vector<float>& sq_distances) const;
   // At most max_k nearest points with distance <= radius, sorted by distance.
   void RadiusKnn(const Eigen::Vector3f& query, float radius, int max_k,
                  std::vector<uint32_t>& indices, std::vector<float>& sq_distances) const;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "core/geometry/geometry_test_scenes.h"
@@ -51,6 +52,16 @@ TEST(KdTree, RadiusAndRadiusKnnMatchBruteForce) {
     }
     tree.Radius(query, r, idx, d2);
     EXPECT_EQ(std::set<uint32_t>(idx.begin(), idx.end()), expected);
+
+    tree.RadiusCapped(query, r, 5, idx, d2);
+    ASSERT_EQ(idx.size(), std::min<size_t>(5, expected.size()));
+    const std::set<uint32_t> capped(idx.begin(), idx.end());
+    for (size_t i = 0; i < idx.size(); ++i) EXPECT_TRUE(capped.count(brute[i].second));  // the 5 nearest
+    tree.RadiusCapped(query, r, 100000, idx, d2);
+    EXPECT_EQ(std::set<uint32_t>(idx.begin(), idx.end()), expected);
+    tree.RadiusCapped(query, std::numeric_limits<float>::infinity(), 7, idx, d2);
+    ASSERT_EQ(idx.size(), 7u);  // unbounded radius = the 7 nearest
+    for (size_t i = 0; i < idx.size(); ++i) EXPECT_EQ(idx[i], brute[i].second);
 
     tree.RadiusKnn(query, r, 5, idx, d2);
     ASSERT_EQ(idx.size(), std::min<size_t>(5, expected.size()));

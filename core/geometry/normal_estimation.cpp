@@ -76,19 +76,17 @@ Result<NormalReport> EstimateNormals(PointCloud& cloud, const KdTree& tree,
     size_t local_fallback = 0;
     uint64_t local_neighbors = 0;
     for (size_t i = begin; i < end; ++i) {
-      float r_i = radius;
-      if (adaptive) {
-        // Local spacing from the 16 nearest (as EstimateCloudScale does), so
-        // sparse parts (far from the station, grazing walls) get the radius
-        // their density needs; never below the cloud-wide radius.
-        tree.Knn(pts[i], 17, idx, d2);
-        if (idx.size() == 17) {
-          const CloudScale local{std::sqrt(static_cast<double>(d2.back()) * std::numbers::pi / 16.0),
-                                 report.scale.noise, 0};
-          r_i = std::max(radius, static_cast<float>(AutoRadius(local, nb.target_normal_error_deg)));
-        }
+      tree.RadiusCapped(pts[i], radius, cap, idx, d2);
+      if (adaptive && !idx.empty() && static_cast<int>(idx.size()) < cap) {
+        // Local spacing from the count in the cloud-wide radius (as
+        // EstimateCloudScale does from a density): sparse parts (far from the
+        // station, grazing walls) get the radius their density needs, never
+        // less than the cloud-wide one. Dense parts need no second query.
+        const double local_spacing = radius * std::sqrt(std::numbers::pi / static_cast<double>(idx.size()));
+        const auto r_i = static_cast<float>(
+            AutoRadius({local_spacing, report.scale.noise, 0}, nb.target_normal_error_deg));
+        if (r_i > 1.25f * radius) tree.RadiusCapped(pts[i], r_i, cap, idx, d2);
       }
-      tree.RadiusKnn(pts[i], r_i, cap, idx, d2);
       if (fallback_k > 0 && static_cast<int>(idx.size()) < fallback_k) {
         tree.Knn(pts[i], fallback_k, idx, d2);
         ++local_fallback;

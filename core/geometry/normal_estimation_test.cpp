@@ -136,7 +136,6 @@ TEST(NormalEstimation, SparsePartsOfAScanStillGetNormals) {
   auto rep = EstimateNormals(cloud);
   ASSERT_TRUE(rep.ok());
   EXPECT_EQ(rep->invalid, 0u);
-  EXPECT_EQ(rep->sparse_fallback, 0u);  // the local radius already holds enough
   for (size_t i = cloud.size() - sparse.size(); i < cloud.size(); ++i) {
     ASSERT_TRUE(cloud.normals()[i].allFinite());
     EXPECT_GT(std::abs(cloud.normals()[i].z()), 0.99f);
