@@ -1,7 +1,9 @@
 // Near-coincident point filter: keeps a point only when no point kept before
 // it (in cloud order) lies within `tolerance`. Overlapping scan stations and
 // double exports produce such points; they bias density-based steps
-// (DBSCAN, region growing) and waste time.
+// (DBSCAN, region growing) and waste time. A parallel k-d tree pass finds
+// the few points that have any neighbour that close; the order-dependent
+// rule then runs over those alone.
 #pragma once
 
 #include <vector>
