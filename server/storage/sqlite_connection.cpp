@@ -72,6 +72,16 @@ int64_t SqliteQuery::Int(int column) const { return sqlite3_column_int64(stmt_, 
 double SqliteQuery::Double(int column) const { return sqlite3_column_double(stmt_, column); }
 bool SqliteQuery::IsNull(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
 
+Result<std::vector<std::string>> SqliteQuery::TextColumn() {
+  std::vector<std::string> values;
+  for (;;) {
+    auto row = Step();
+    if (!row.ok()) return row.error();
+    if (!*row) return values;
+    values.push_back(Text(0));
+  }
+}
+
 std::string SqliteQuery::Text(int column) const {
   const void* data = sqlite3_column_blob(stmt_, column);
   const int size = sqlite3_column_bytes(stmt_, column);

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include "core/common/error.h"
@@ -41,6 +42,9 @@ class SqliteQuery {
   Result<bool> Step();
   // Runs a statement that returns no rows.
   Status Run();
+
+  // Steps through every remaining row, collecting column 0 as text.
+  Result<std::vector<std::string>> TextColumn();
 
   int64_t Int(int column) const;
   double Double(int column) const;

@@ -436,12 +436,9 @@ Result<int> SqliteMetadataStore::RequeueInterruptedJobs(int max_attempts) {
     {
       auto q = c.Query("SELECT id FROM jobs WHERE state = 'running' ORDER BY seq");
       if (!q.ok()) return q.error();
-      while (true) {
-        auto row = q->Step();
-        if (!row.ok()) return row.error();
-        if (!*row) break;
-        ids.push_back(q->Text(0));
-      }
+      auto id_column = q->TextColumn();
+      if (!id_column.ok()) return id_column.error();
+      ids = std::move(*id_column);
     }
     for (const auto& id : ids) {
       auto job = MustLoadJob(c, id);

@@ -157,13 +157,9 @@ Result<ListPage<DatasetRecord>> SqliteMetadataStore::ListDatasets(const DatasetF
     q->Bind(3, filter.name_prefix);
     if (cursor) q->Bind(4, cursor->time_us).Bind(5, cursor->id); else q->BindNull(4).BindNull(5);
     q->Bind(6, int64_t{page.page_size} + 1);  // one more tells whether a next page exists
-    std::vector<std::string> ids;
-    while (true) {
-      auto row = q->Step();
-      if (!row.ok()) return row.error();
-      if (!*row) break;
-      ids.push_back(q->Text(0));
-    }
+    auto id_column = q->TextColumn();
+    if (!id_column.ok()) return id_column.error();
+    std::vector<std::string> ids = std::move(*id_column);
     const bool more = ids.size() > static_cast<size_t>(page.page_size);
     if (more) ids.pop_back();
     for (const auto& id : ids) {
@@ -296,13 +292,9 @@ Result<std::vector<UploadRecord>> SqliteMetadataStore::ListStaleUploads(int64_t 
     auto q = c.Query("SELECT id FROM uploads WHERE updated_at < ? ORDER BY updated_at");
     if (!q.ok()) return q.error();
     q->Bind(1, updated_before_us);
-    std::vector<std::string> ids;
-    while (true) {
-      auto row = q->Step();
-      if (!row.ok()) return row.error();
-      if (!*row) break;
-      ids.push_back(q->Text(0));
-    }
+    auto id_column = q->TextColumn();
+    if (!id_column.ok()) return id_column.error();
+    std::vector<std::string> ids = std::move(*id_column);
     for (const auto& id : ids) {
       auto loaded = LoadUpload(c, id);
       if (!loaded.ok()) return loaded.error();
@@ -363,13 +355,9 @@ Result<std::vector<ArtifactRecord>> SqliteMetadataStore::ListArtifacts(std::stri
     auto q = c.Query("SELECT id FROM artifacts WHERE job_id = ? ORDER BY created_at, name");
     if (!q.ok()) return q.error();
     q->Bind(1, job_id);
-    std::vector<std::string> ids;
-    while (true) {
-      auto row = q->Step();
-      if (!row.ok()) return row.error();
-      if (!*row) break;
-      ids.push_back(q->Text(0));
-    }
+    auto id_column = q->TextColumn();
+    if (!id_column.ok()) return id_column.error();
+    std::vector<std::string> ids = std::move(*id_column);
     for (const auto& id : ids) {
       auto loaded = LoadArtifact(c, id);
       if (!loaded.ok()) return loaded.error();

@@ -12,13 +12,9 @@ Result<std::vector<std::string>> LoadIdList(SqliteConnection& c, std::string_vie
   auto q = c.Query(sql);
   if (!q.ok()) return q.error();
   q->Bind(1, id);
-  std::vector<std::string> ids;
-  while (true) {
-    auto row = q->Step();
-    if (!row.ok()) return row.error();
-    if (!*row) break;
-    ids.push_back(q->Text(0));
-  }
+  auto id_column = q->TextColumn();
+  if (!id_column.ok()) return id_column.error();
+  std::vector<std::string> ids = std::move(*id_column);
   return ids;
 }
 
