@@ -16,6 +16,7 @@
 
 #include "server/api/version.h"
 #include "server/asbuiltd/daemon.h"
+#include "server/storage/blob_store.h"
 #include "server/storage/data_directory.h"
 #include "server/storage/sqlite_metadata_store.h"
 
@@ -97,10 +98,13 @@ int main(int argc, char** argv) {
     spdlog::error("--data-dir {}: {}", options.data_dir.string(), data_dir.error().message);
     return kExitFailure;
   }
-  auto metadata = asbuilt::storage::SqliteMetadataStore::Open((*data_dir)->database_path());
+  asbuilt::storage::BlobStore blobs(**data_dir);
+  asbuilt::storage::SqliteMetadataStoreOptions store_options;
+  store_options.blob_exists = [&blobs](std::string_view sha256) { return blobs.Exists(sha256); };
+  auto metadata = asbuilt::storage::SqliteMetadataStore::Open((*data_dir)->database_path(), store_options);
   if (!metadata.ok()) {
     spdlog::error("{}: {}", (*data_dir)->database_path().string(), metadata.error().message);
     return kExitFailure;
   }
-  return RunDaemon(options);
+  return RunDaemon(options, {**metadata, blobs});
 }

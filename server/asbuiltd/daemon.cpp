@@ -14,6 +14,7 @@
 
 #include "server/api/health_service.h"
 #include "server/api/version.h"
+#include "server/jobs/scheduler.h"
 
 namespace asbuilt::daemon {
 namespace {
@@ -71,10 +72,26 @@ void BlockShutdownSignals() {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 }
 
-int RunDaemon(const DaemonOptions& options) {
-  // The job scheduler (server/jobs) is not part of this binary yet: nothing
-  // can be queued or running, and it will supply the real counts.
-  api::HealthService health(std::string(api::ServerVersion()), [] { return api::QueueCounts{}; });
+int RunDaemon(const DaemonOptions& options, DaemonStorage storage) {
+  // Job types register here as their issues land (fit_pipes, measure, ...);
+  // until then a submitted job fails with "no handler on this server".
+  jobs::HandlerRegistry handlers;
+  jobs::SchedulerOptions scheduling;
+  scheduling.concurrent_jobs = options.jobs;
+  scheduling.threads_per_job = EffectiveThreadsPerJob(options);
+  jobs::Scheduler scheduler(storage.store, storage.blobs, handlers, scheduling);
+  if (Status started = scheduler.Start(); !started.ok()) {
+    spdlog::error("job scheduler: {}", started.error().ToString());
+    return kExitFailure;
+  }
+  api::HealthService health(std::string(api::ServerVersion()), [&scheduler] {
+    api::QueueCounts counts;
+    if (auto c = scheduler.Counts(); c.ok()) {
+      counts.queued = static_cast<uint32_t>(c->queued);
+      counts.running = static_cast<uint32_t>(c->running);
+    }
+    return counts;
+  });
 
   int bound_port = 0;
   std::unique_ptr<grpc::Server> server = StartServer(options, health, &bound_port);
@@ -98,6 +115,7 @@ int RunDaemon(const DaemonOptions& options) {
   health.SetServing(false);
   server->Shutdown(std::chrono::system_clock::now() + options.shutdown_grace);
   server->Wait();
+  scheduler.Stop();  // running jobs stop at their next progress check and are re-queued
   spdlog::info("stopped");
   return kExitOk;
 }

@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "server/api/listen_address.h"
+#include "server/storage/blob_store.h"
+#include "server/storage/metadata_store.h"
 
 namespace asbuilt::daemon {
 
@@ -27,8 +29,17 @@ inline constexpr int kExitUsage = 2;    // bad flags
 // starts, so every thread inherits the mask and the signals reach sigwait).
 void BlockShutdownSignals();
 
-// Serves until a shutdown signal; prints "listening on HOST:PORT" (the port
-// actually bound) on stdout once the server accepts calls. Returns an exit code.
-int RunDaemon(const DaemonOptions& options);
+// The opened state the daemon serves from (owned by the caller, which holds
+// the data directory's lock for as long as they live).
+struct DaemonStorage {
+  storage::MetadataStore& store;
+  storage::BlobStore& blobs;
+};
+
+// Starts the job scheduler (which first re-queues jobs a dead server left
+// running) and serves until a shutdown signal; prints "listening on
+// HOST:PORT" (the port actually bound) on stdout once the server accepts
+// calls. Returns an exit code.
+int RunDaemon(const DaemonOptions& options, DaemonStorage storage);
 
 }  // namespace asbuilt::daemon
