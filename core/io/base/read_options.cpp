@@ -4,6 +4,14 @@
 
 namespace asbuilt::io {
 
+Status CheckWritable(const std::string& path, const PointCloud& cloud) {
+  if (cloud.empty()) return MakeError(ErrorCode::kInvalidArgument, path + ": the cloud has no points");
+  if (Status s = cloud.Validate(); !s.ok()) {
+    return MakeError(ErrorCode::kInvalidArgument, path + ": " + s.error().message);
+  }
+  return Status::Ok();
+}
+
 bool NeedsDoubleCoordinates(const PointCloud& cloud) {
   if (cloud.empty()) return false;
   const Bounds3d b = cloud.GlobalBounds();

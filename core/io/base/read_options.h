@@ -72,6 +72,11 @@ struct WriteOptions {
   Progress progress;
 };
 
+// What every writer checks first: kInvalidArgument naming `path` for an
+// empty cloud (no format here holds zero points usefully) or an inconsistent
+// one (channel sizes, non-finite positions).
+Status CheckWritable(const std::string& path, const PointCloud& cloud);
+
 // True when `cloud` needs float64 coordinates in a file to keep 1 mm.
 bool NeedsDoubleCoordinates(const PointCloud& cloud);
 bool UseDoubleCoordinates(const PointCloud& cloud, CoordinatePrecision precision);

@@ -131,8 +131,7 @@ LasHeader MakeHeader(const LasWritePlan& plan, const LasPointLayout& layout, siz
 }
 
 Status CheckPlan(const std::string& path, const PointCloud& cloud, const LasWritePlan& plan) {
-  if (cloud.empty()) return Invalid(path, "the cloud has no points; a LAS file needs at least one");
-  if (auto s = cloud.Validate(); !s) return Invalid(path, s.error().message);
+  if (Status s = CheckWritable(path, cloud); !s.ok()) return s;
   if (plan.point_format < 0 || plan.point_format > kMaxPointFormat || plan.minor_version < 0 ||
       plan.minor_version > 4 || MinimumMinorVersion(plan.point_format) > plan.minor_version) {
     return Invalid(path, "LAS 1." + std::to_string(plan.minor_version) +

@@ -114,10 +114,7 @@ Status WritePcd(const std::string& path, const PointCloud& cloud, const WriteOpt
       return MakeError(ErrorCode::kInvalidArgument,
                        path + ": PCD is always little endian (use binary, ascii or binary_compressed)");
   }
-  if (cloud.empty()) return MakeError(ErrorCode::kInvalidArgument, path + ": cloud has no points");
-  if (Status s = cloud.Validate(); !s.ok()) {
-    return MakeError(s.error().code, path + ": " + s.error().message);
-  }
+  if (Status s = CheckWritable(path, cloud); !s.ok()) return s;
   const bool use_double = UseDoubleCoordinates(cloud, options.precision);
   const PointRecordEncoder encoder(cloud, PcdOutputFields(cloud, use_double, data), false);
   auto created = FileWriter::Create(path);

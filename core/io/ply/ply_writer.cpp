@@ -76,10 +76,7 @@ Status WritePly(const std::string& path, const PointCloud& cloud, const WriteOpt
       return MakeError(ErrorCode::kInvalidArgument,
                        path + ": PLY has no binary_compressed encoding (use binary or ascii)");
   }
-  if (cloud.empty()) return MakeError(ErrorCode::kInvalidArgument, path + ": cloud has no points");
-  if (Status s = cloud.Validate(); !s.ok()) {
-    return MakeError(s.error().code, path + ": " + s.error().message);
-  }
+  if (Status s = CheckWritable(path, cloud); !s.ok()) return s;
 
   const bool use_double = UseDoubleCoordinates(cloud, options.precision);
   const PointRecordEncoder encoder(cloud, PlyOutputFields(cloud, use_double),

@@ -166,10 +166,7 @@ Result<WriteContext> Prepare(const std::string& path, const PointCloud& cloud,
 }  // namespace
 
 Status WriteText(const std::string& path, const PointCloud& cloud, const WriteOptions& options) {
-  if (cloud.empty()) {
-    return MakeError(ErrorCode::kInvalidArgument, path + ": the cloud has no points");
-  }
-  if (auto s = cloud.Validate(); !s) return MakeError(ErrorCode::kInvalidArgument, path + ": " + s.error().message);
+  if (Status s = CheckWritable(path, cloud); !s.ok()) return s;
   const Flavour flavour = FlavourOf(path);
   bool header = false;
   auto prepared = Prepare(path, cloud, options, flavour, header);
