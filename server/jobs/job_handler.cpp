@@ -58,7 +58,7 @@ Status JobContext::AddMessage(storage::MessageLevel level, std::string_view text
 }
 
 Status JobContext::CheckArtifactFields(std::string_view name, std::string_view media_type) const {
-  if (auto st = storage::ValidateName(name, "artifact.name"); !st.ok()) return st;
+  if (auto st = storage::ValidateArtifactName(name, "artifact.name"); !st.ok()) return st;
   if (media_type.empty() || media_type.size() > kMaxMediaTypeBytes ||
       media_type.find_first_of(" \t\r\n") != std::string_view::npos) {
     return MakeError(ErrorCode::kInvalidArgument, "artifact.media_type: must be 1..255 bytes without white space");

@@ -47,6 +47,9 @@ struct DatasetRecord {
   int64_t created_at_us = 0;        // assigned by the store when 0
   std::vector<DatasetFile> files;   // one for a cloud, many for an image set
   std::string metadata;             // opaque (serialized header summary)
+  // Provenance: the job (and its artifact) that produced it; "" for uploads.
+  std::string source_job_id;
+  std::string source_artifact;
 };
 
 struct UploadRecord {
@@ -127,6 +130,7 @@ struct DatasetFilter {
   std::optional<DatasetKind> kind;
   std::string name_prefix;
   std::optional<std::string> owner;
+  std::string source_job_id;  // "" = any; else only datasets that job registered
 };
 
 struct JobFilter {

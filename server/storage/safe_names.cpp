@@ -131,6 +131,23 @@ Status ValidateName(std::string_view name, std::string_view field) {
   return Status::Ok();
 }
 
+Status ValidateArtifactName(std::string_view name, std::string_view field) {
+  if (name.empty()) return Invalid(field, "empty artifact name");
+  if (name.size() > kMaxArtifactNameBytes) {
+    return Invalid(field, "artifact name is " + std::to_string(name.size()) + " bytes, the limit is " +
+                              std::to_string(kMaxArtifactNameBytes));
+  }
+  if (name.front() == '.') return Invalid(field, "an artifact name may not start with '.'");
+  for (size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '_' || c == '-';
+    if (!ok) return Invalid(field, "character " + std::to_string(static_cast<unsigned char>(c)) + " at byte " +
+                                       std::to_string(i) + " is not one of [A-Za-z0-9._-]");
+  }
+  return Status::Ok();
+}
+
 std::string SanitizeFileName(std::string_view name) {
   std::string out;
   size_t i = 0;

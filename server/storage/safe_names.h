@@ -32,6 +32,12 @@ inline constexpr size_t kMaxNameBytes = 255;
 // no leading or trailing white space. kInvalidArgument naming `field`.
 Status ValidateName(std::string_view name, std::string_view field);
 
+inline constexpr size_t kMaxArtifactNameBytes = 128;
+// An artifact name (common.proto): 1..128 characters of [A-Za-z0-9._-], not
+// starting with '.', so it is also a safe file name on every client.
+// kInvalidArgument naming `field`.
+Status ValidateArtifactName(std::string_view name, std::string_view field);
+
 // A name safe to create in a client's folder: every character ValidateName
 // refuses and <>:"|?* (Windows) becomes '_'; never empty, ".", or "..".
 std::string SanitizeFileName(std::string_view name);

@@ -122,5 +122,19 @@ TEST(SafeNames, TokenSecretsAreLongAndDistinct) {
   EXPECT_NE(a, b);
 }
 
+TEST(SafeNames, ArtifactNamesArePortableFileNames) {
+  for (const char* ok : {"report.json", "pipes.step", "dense-1_a.PLY", "a"}) {
+    EXPECT_TRUE(ValidateArtifactName(ok, "artifact.name").ok()) << ok;
+  }
+  for (const char* bad : {"", ".hidden", "../x", "a/b", "a b", "caf\xc3\xa9.json", "a\\b"}) {
+    auto st = ValidateArtifactName(bad, "artifact.name");
+    ASSERT_FALSE(st.ok()) << bad;
+    EXPECT_EQ(st.error().code, ErrorCode::kInvalidArgument);
+    EXPECT_EQ(st.error().message.rfind("artifact.name", 0), 0u) << st.error().message;
+  }
+  EXPECT_FALSE(ValidateArtifactName(std::string(129, 'a'), "artifact.name").ok());
+  EXPECT_TRUE(ValidateArtifactName(std::string(128, 'a'), "artifact.name").ok());
+}
+
 }  // namespace
 }  // namespace asbuilt::storage

@@ -57,7 +57,7 @@ class SqliteJobsTest : public ::testing::Test {
 };
 
 TEST_F(SqliteJobsTest, InsertedJobRoundTrips) {
-  auto d = DatasetRecord{NewId(IdKind::kDataset), "cloud", DatasetKind::kPointCloud, "", 0, {}, ""};
+  auto d = DatasetRecord{NewId(IdKind::kDataset), "cloud", DatasetKind::kPointCloud, "", 0, {}, "", "", ""};
   ASSERT_TRUE(store_->InsertDataset(d).ok());
   JobRecord job;
   job.id = NewId(IdKind::kJob);

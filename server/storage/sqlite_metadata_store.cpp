@@ -89,6 +89,10 @@ Result<DatasetRecord> SqliteMetadataStore::InsertDataset(DatasetRecord record) {
   if (auto st = ValidateId(record.id, IdKind::kDataset, "dataset.id"); !st.ok()) return st.error();
   if (auto st = ValidateName(record.name, "dataset.name"); !st.ok()) return st.error();
   if (auto st = ValidateDatasetFiles(record.files); !st.ok()) return st.error();
+  if (!record.source_job_id.empty() || !record.source_artifact.empty()) {
+    if (auto st = ValidateId(record.source_job_id, IdKind::kJob, "dataset.source_job_id"); !st.ok()) return st.error();
+    if (auto st = ValidateArtifactName(record.source_artifact, "dataset.source_artifact"); !st.ok()) return st.error();
+  }
   for (const auto& file : record.files) {
     if (BlobMissing(file.sha256)) {
       return MakeError(ErrorCode::kFailedPrecondition,
@@ -101,10 +105,12 @@ Result<DatasetRecord> SqliteMetadataStore::InsertDataset(DatasetRecord record) {
     auto existing = LoadDataset(c, record.id);
     if (!existing.ok()) return existing.error();
     if (*existing) return MakeError(ErrorCode::kAlreadyExists, "dataset " + record.id + " already exists");
-    auto q = c.Query("INSERT INTO datasets (id, name, kind, owner, created_at, metadata) VALUES (?, ?, ?, ?, ?, ?)");
+    auto q = c.Query("INSERT INTO datasets (id, name, kind, owner, created_at, metadata, source_job_id, source_artifact) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     if (!q.ok()) return q.error();
     q->Bind(1, record.id).Bind(2, record.name).Bind(3, DatasetKindName(record.kind)).Bind(4, record.owner);
     q->Bind(5, record.created_at_us).BindBlob(6, record.metadata);
+    q->Bind(7, record.source_job_id).Bind(8, record.source_artifact);
     if (auto run = q->Run(); !run.ok()) return run;
     for (size_t i = 0; i < record.files.size(); ++i) {
       auto f = c.Query(
@@ -150,13 +156,14 @@ Result<ListPage<DatasetRecord>> SqliteMetadataStore::ListDatasets(const DatasetF
     auto q = c.Query(
         "SELECT id FROM datasets WHERE (?1 IS NULL OR kind = ?1) AND (?2 IS NULL OR owner = ?2) "
         "AND (?3 = '' OR substr(name, 1, length(?3)) = ?3) AND (?4 IS NULL OR (created_at, id) < (?4, ?5)) "
-        "ORDER BY created_at DESC, id DESC LIMIT ?6");
+        "AND (?7 = '' OR source_job_id = ?7) ORDER BY created_at DESC, id DESC LIMIT ?6");
     if (!q.ok()) return q.error();
     if (filter.kind) q->Bind(1, DatasetKindName(*filter.kind)); else q->BindNull(1);
     if (filter.owner) q->Bind(2, *filter.owner); else q->BindNull(2);
     q->Bind(3, filter.name_prefix);
     if (cursor) q->Bind(4, cursor->time_us).Bind(5, cursor->id); else q->BindNull(4).BindNull(5);
     q->Bind(6, int64_t{page.page_size} + 1);  // one more tells whether a next page exists
+    q->Bind(7, filter.source_job_id);
     auto id_column = q->TextColumn();
     if (!id_column.ok()) return id_column.error();
     std::vector<std::string> ids = std::move(*id_column);
@@ -311,7 +318,7 @@ Result<std::vector<UploadRecord>> SqliteMetadataStore::ListStaleUploads(int64_t 
 Result<ArtifactRecord> SqliteMetadataStore::AddArtifact(ArtifactRecord record) {
   if (auto st = ValidateId(record.id, IdKind::kArtifact, "artifact.id"); !st.ok()) return st.error();
   if (auto st = ValidateId(record.job_id, IdKind::kJob, "artifact.job_id"); !st.ok()) return st.error();
-  if (auto st = ValidateName(record.name, "artifact.name"); !st.ok()) return st.error();
+  if (auto st = ValidateArtifactName(record.name, "artifact.name"); !st.ok()) return st.error();
   if (!IsSha256Hex(record.sha256)) {
     return MakeError(ErrorCode::kInvalidArgument, "artifact.sha256: not 64 lowercase hex digits");
   }

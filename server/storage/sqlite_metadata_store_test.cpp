@@ -130,6 +130,34 @@ TEST_F(SqliteStoreTest, DatasetRoundTripSurvivesReopen) {
   EXPECT_EQ(store_->DeleteDataset(d.id).error().code, ErrorCode::kNotFound);
 }
 
+TEST_F(SqliteStoreTest, DatasetProvenanceIsStoredAndFiltered) {
+  const std::string job = NewId(IdKind::kJob);
+  DatasetRecord made = Dataset("cleaned");
+  made.source_job_id = job;
+  made.source_artifact = "cloud.ply";
+  ASSERT_TRUE(store_->InsertDataset(made).ok());
+  ASSERT_TRUE(store_->InsertDataset(Dataset("uploaded")).ok());
+  Open();
+  auto got = store_->GetDataset(made.id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->source_job_id, job);
+  EXPECT_EQ(got->source_artifact, "cloud.ply");
+  DatasetFilter by_job;
+  by_job.source_job_id = job;
+  auto from_job = store_->ListDatasets(by_job, Page(10));
+  ASSERT_TRUE(from_job.ok());
+  ASSERT_EQ(from_job->items.size(), 1u);
+  EXPECT_EQ(from_job->items[0].id, made.id);
+  EXPECT_EQ(store_->ListDatasets({}, Page(10))->items.size(), 2u);
+
+  DatasetRecord bad = Dataset("bad");
+  bad.source_job_id = "../job";
+  EXPECT_EQ(store_->InsertDataset(bad).error().code, ErrorCode::kInvalidArgument);
+  bad.source_job_id = job;
+  bad.source_artifact = "../cloud.ply";
+  EXPECT_EQ(store_->InsertDataset(bad).error().code, ErrorCode::kInvalidArgument);
+}
+
 TEST_F(SqliteStoreTest, DatasetValidation) {
   DatasetRecord bad_name = Dataset("x");
   bad_name.name = "../../etc/passwd";

@@ -29,7 +29,7 @@ ErrorCode ErrorCodeFromName(std::string_view name) {
 }
 
 Result<std::optional<DatasetRecord>> LoadDataset(SqliteConnection& c, std::string_view id) {
-  auto q = c.Query("SELECT id, name, kind, owner, created_at, metadata FROM datasets WHERE id = ?");
+  auto q = c.Query("SELECT id, name, kind, owner, created_at, metadata, source_job_id, source_artifact FROM datasets WHERE id = ?");
   if (!q.ok()) return q.error();
   q->Bind(1, id);
   auto row = q->Step();
@@ -44,6 +44,8 @@ Result<std::optional<DatasetRecord>> LoadDataset(SqliteConnection& c, std::strin
   d.owner = q->Text(3);
   d.created_at_us = q->Int(4);
   d.metadata = q->Text(5);
+  d.source_job_id = q->Text(6);
+  d.source_artifact = q->Text(7);
   auto files = c.Query("SELECT name, sha256, size, media_type FROM dataset_files WHERE dataset_id = ? ORDER BY position");
   if (!files.ok()) return files.error();
   files->Bind(1, id);

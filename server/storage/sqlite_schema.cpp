@@ -7,7 +7,7 @@ namespace asbuilt::storage {
 namespace {
 
 // Append only: a released migration is never edited, a change is a new one.
-constexpr std::array<const char*, 1> kMigrations = {
+constexpr std::array<const char*, 2> kMigrations = {
     // 1: the first schema.
     R"sql(
 CREATE TABLE datasets (
@@ -106,6 +106,12 @@ CREATE TABLE api_tokens (
   used_bytes INTEGER NOT NULL,
   created_at INTEGER NOT NULL
 );
+)sql",
+    // 2: provenance of datasets a job registered (preprocess's cleaned cloud).
+    R"sql(
+ALTER TABLE datasets ADD COLUMN source_job_id TEXT NOT NULL DEFAULT '';
+ALTER TABLE datasets ADD COLUMN source_artifact TEXT NOT NULL DEFAULT '';
+CREATE INDEX datasets_by_source_job ON datasets(source_job_id) WHERE source_job_id != '';
 )sql",
 };
 
