@@ -174,6 +174,12 @@ bool BlobStore::Exists(std::string_view sha256) const {
   return ::stat(PathFor(sha256).c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
+Result<std::filesystem::path> BlobStore::Path(std::string_view sha256) const {
+  if (auto st = CheckHash(sha256); !st.ok()) return st.error();
+  if (!Exists(sha256)) return MakeError(ErrorCode::kNotFound, "blob " + std::string(sha256) + " is not stored");
+  return PathFor(sha256);
+}
+
 Status BlobStore::Verify(std::string_view sha256) const {
   if (auto st = CheckHash(sha256); !st.ok()) return st;
   auto digest = Sha256File(PathFor(sha256));

@@ -92,6 +92,10 @@ class BlobStore {
   // kInvalidArgument for a malformed hash, kNotFound for an absent blob.
   Result<BlobReader> Open(std::string_view sha256) const;
   bool Exists(std::string_view sha256) const;
+  // Where a stored blob lies (read-only), for readers that take a path (the
+  // point cloud readers, libarchive). kInvalidArgument for a malformed hash,
+  // kNotFound for an absent blob.
+  Result<std::filesystem::path> Path(std::string_view sha256) const;
   // Rehashes the blob: kInvalidData when its content no longer matches its name.
   Status Verify(std::string_view sha256) const;
   Status Remove(std::string_view sha256);

@@ -1,6 +1,9 @@
 #include "server/storage/blob_store.h"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -58,6 +61,18 @@ TEST_F(BlobStoreTest, PutBytesIsAddressedByItsSha256AndReadsBack) {
   EXPECT_EQ(ReadAll(info->sha256), bytes);
   EXPECT_TRUE(store_->Verify(info->sha256).ok());
   EXPECT_TRUE(std::filesystem::is_empty(dir_->tmp_dir()));
+}
+
+TEST_F(BlobStoreTest, PathOfAStoredBlobHoldsItsBytes) {
+  auto info = store_->PutBytes("path me");
+  ASSERT_TRUE(info.ok());
+  auto path = store_->Path(info->sha256);
+  ASSERT_TRUE(path.ok()) << path.error().ToString();
+  std::ifstream in(*path, std::ios::binary);
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(content, "path me");
+  EXPECT_EQ(store_->Path(Sha256Hex("absent")).error().code, ErrorCode::kNotFound);
+  EXPECT_EQ(store_->Path("../../etc/passwd").error().code, ErrorCode::kInvalidArgument);
 }
 
 TEST_F(BlobStoreTest, ReadAtHandlesOffsetsAndTheEnd) {
