@@ -6,6 +6,7 @@
 
 #include "asbuilt/v1/jobs.pb.h"
 #include "server/api/field_checks.h"
+#include "server/api/job_type_names.h"
 #include "server/api/job_params_checks.h"
 
 namespace asbuilt::api {
@@ -18,14 +19,7 @@ Error Invalid(const std::string& path, const std::string& rule) {
   return MakeError(ErrorCode::kInvalidArgument, path + ": " + rule);
 }
 
-// "fit_pipes" for JOB_TYPE_FIT_PIPES: the name the CLI and the docs use.
-std::string TypeName(v1::JobType type) {
-  std::string name = v1::JobType_Name(type);
-  constexpr std::string_view kPrefix = "JOB_TYPE_";
-  if (name.starts_with(kPrefix)) name.erase(0, kPrefix.size());
-  for (char& c : name) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-  return name;
-}
+std::string TypeName(v1::JobType type) { return JobTypeName(type); }
 
 // The params oneof case each job type takes.
 v1::JobParams::ParamsCase ParamsCaseOf(v1::JobType type) {
