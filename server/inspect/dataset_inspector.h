@@ -26,9 +26,14 @@ namespace asbuilt::inspect {
 Result<v1::DatasetMetadata> InspectDataset(storage::DatasetKind kind, const std::filesystem::path& file,
                                            const Progress& progress = {});
 
-// The media type stored with a file of the detected format ("ply" ->
-// "application/ply", "las" -> "application/vnd.las", "ifc" ->
-// "application/x-step", "zip" -> "application/zip", ...);
+// The media type stored with a file of the detected format (the
+// DatasetMetadata.format names). PLY, PCD and LAS have no IANA registration;
+// these are the types in common use:
+//   "ply"  -> "application/x-ply"        "las"  -> "application/vnd.las"
+//   "pcd"  -> "application/x-pcd"        "xyz"  -> "text/plain" (text clouds)
+//   "tar"  -> "application/x-tar"        "tgz"  -> "application/gzip"
+//   "zip"  -> "application/zip"          "ifc"  -> "application/x-step"
+//   "json" -> "application/json"         "csv"  -> "text/csv"
 // "application/octet-stream" for anything else.
 std::string MediaTypeForFormat(std::string_view format);
 

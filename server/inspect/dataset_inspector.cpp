@@ -1,0 +1,44 @@
+#include "server/inspect/dataset_inspector.h"
+
+#include <array>
+#include <utility>
+
+#include "asbuilt/v1/datasets.pb.h"
+#include "server/inspect/cloud_inspector.h"
+
+namespace asbuilt::inspect {
+
+Result<v1::DatasetMetadata> InspectDataset(storage::DatasetKind kind, const std::filesystem::path& file,
+                                           const Progress& progress) {
+  switch (kind) {
+    case storage::DatasetKind::kPointCloud: return InspectPointCloud(file, progress);
+    case storage::DatasetKind::kImageSet:
+    case storage::DatasetKind::kDesignModel:
+    case storage::DatasetKind::kPipeCatalog:
+      break;
+  }
+  return MakeError(ErrorCode::kUnsupportedFormat,
+                   file.string() + ": inspecting a " + std::string(storage::DatasetKindName(kind)) +
+                       " dataset is not available yet");
+}
+
+std::string MediaTypeForFormat(std::string_view format) {
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 10> kTypes = {{
+      {"ply", "application/x-ply"},
+      {"las", "application/vnd.las"},
+      {"pcd", "application/x-pcd"},
+      {"xyz", "text/plain"},
+      {"tar", "application/x-tar"},
+      {"tgz", "application/gzip"},
+      {"zip", "application/zip"},
+      {"ifc", "application/x-step"},
+      {"json", "application/json"},
+      {"csv", "text/csv"},
+  }};
+  for (const auto& [name, type] : kTypes) {
+    if (name == format) return std::string(type);
+  }
+  return "application/octet-stream";
+}
+
+}  // namespace asbuilt::inspect
