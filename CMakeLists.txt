@@ -31,10 +31,13 @@ include(AsBuiltModule)
 
 enable_testing()
 
+# Developer builds may leave parts out, e.g. -DASBUILT_SKIP="clients;server/gateway".
+set(ASBUILT_SKIP "" CACHE STRING "folders (relative to the repository root) not to build")
+
 add_subdirectory(core)
 # The API, the job server and the clients (issue 3 onwards).
 foreach(dir proto server clients)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt" AND NOT dir IN_LIST ASBUILT_SKIP)
     add_subdirectory(${dir})
   endif()
 endforeach()

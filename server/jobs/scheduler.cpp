@@ -28,21 +28,6 @@ Status ValidateOptions(const SchedulerOptions& o) {
   return Status::Ok();
 }
 
-Result<int64_t> CountJobs(storage::MetadataStore& store, JobState state) {
-  storage::JobFilter filter;
-  filter.state = state;
-  storage::PageRequest page;
-  page.page_size = storage::kMaxPageSize;
-  int64_t count = 0;
-  while (true) {
-    auto listed = store.ListJobs(filter, page);
-    if (!listed.ok()) return listed.error();
-    count += static_cast<int64_t>(listed->items.size());
-    if (listed->next_page_token.empty()) return count;
-    page.page_token = listed->next_page_token;
-  }
-}
-
 }  // namespace
 
 Scheduler::Scheduler(storage::MetadataStore& store, storage::BlobStore& blobs, const HandlerRegistry& handlers,
@@ -99,11 +84,14 @@ bool Scheduler::stopping() const {
 }
 
 Result<QueueCounts> Scheduler::Counts() {
-  auto queued = CountJobs(store_, JobState::kQueued);
-  if (!queued.ok()) return queued.error();
-  auto running = CountJobs(store_, JobState::kRunning);
-  if (!running.ok()) return running.error();
-  return QueueCounts{*queued, *running};
+  auto counts = store_.CountJobs();
+  if (!counts.ok()) return counts.error();
+  QueueCounts totals;
+  for (const auto& c : *counts) {
+    if (c.state == JobState::kQueued) totals.queued += c.count;
+    if (c.state == JobState::kRunning) totals.running += c.count;
+  }
+  return totals;
 }
 
 void Scheduler::WorkerLoop(const std::string& worker) {

@@ -115,6 +115,13 @@ struct ApiTokenRecord {
   int64_t created_at_us = 0;
 };
 
+// How many jobs of one type are in one state (metrics, health).
+struct JobCount {
+  std::string type;
+  JobState state = JobState::kQueued;
+  int64_t count = 0;
+};
+
 template <typename T>
 struct ListPage {
   std::vector<T> items;
@@ -172,6 +179,8 @@ class MetadataStore {
   virtual Result<JobRecord> GetJob(std::string_view id) = 0;
   // Newest first.
   virtual Result<ListPage<JobRecord>> ListJobs(const JobFilter& filter, const PageRequest& page) = 0;
+  // One row per (type, state) that has jobs; one query however many jobs.
+  virtual Result<std::vector<JobCount>> CountJobs() = 0;
   // Cheap (one UPDATE): records stage and fraction of a running job and says
   // whether cancellation was requested. kFailedPrecondition when not running.
   virtual Result<bool> UpdateJobProgress(std::string_view id, std::string_view stage, double fraction) = 0;

@@ -231,6 +231,24 @@ Result<JobRecord> SqliteMetadataStore::GetJob(std::string_view id) {
   return std::move(*found);
 }
 
+Result<std::vector<JobCount>> SqliteMetadataStore::CountJobs() {
+  std::vector<JobCount> counts;
+  auto st = ReadTx([&](SqliteConnection& c) -> Status {
+    auto q = c.Query("SELECT type, state, COUNT(*) FROM jobs GROUP BY type, state ORDER BY type, state");
+    if (!q.ok()) return q.error();
+    while (true) {
+      auto row = q->Step();
+      if (!row.ok()) return row.error();
+      if (!*row) return Status::Ok();
+      const auto state = ParseJobState(q->Text(1));
+      if (!state) return MakeError(ErrorCode::kInvalidData, "jobs: unknown state " + q->Text(1));
+      counts.push_back(JobCount{q->Text(0), *state, q->Int(2)});
+    }
+  });
+  if (!st.ok()) return st.error();
+  return counts;
+}
+
 Result<ListPage<JobRecord>> SqliteMetadataStore::ListJobs(const JobFilter& filter, const PageRequest& page) {
   if (auto st = ValidatePageSize(page.page_size); !st.ok()) return st.error();
   std::optional<int64_t> before;

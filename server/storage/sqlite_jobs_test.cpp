@@ -173,6 +173,28 @@ TEST_F(SqliteJobsTest, ClaimTakesHighestPriorityThenOldest) {
   EXPECT_EQ(store_->ClaimNextJob("").error().code, ErrorCode::kInvalidArgument);
 }
 
+TEST_F(SqliteJobsTest, CountJobsGroupsByTypeAndState) {
+  EXPECT_TRUE(store_->CountJobs()->empty());
+  Submit(0, {}, "measure");
+  Submit(0, {}, "measure");
+  Submit(0, {}, "preprocess");
+  const std::string running = ClaimId();
+  auto counts = store_->CountJobs();
+  ASSERT_TRUE(counts.ok()) << counts.error().ToString();
+  int64_t total = 0;
+  int64_t running_count = 0;
+  for (const auto& c : *counts) {
+    total += c.count;
+    if (c.state == JobState::kRunning) {
+      running_count += c.count;
+      EXPECT_EQ(c.type, store_->GetJob(running)->type);
+    }
+  }
+  EXPECT_EQ(total, 3);
+  EXPECT_EQ(running_count, 1);
+  EXPECT_EQ(counts->size(), 3u);  // measure running (the oldest), measure queued, preprocess queued
+}
+
 TEST_F(SqliteJobsTest, DependentJobWaitsForItsDependencyToSucceed) {
   const std::string reconstruct = Submit(0, {}, "reconstruct");
   const std::string measure = Submit(50, {reconstruct}, "measure");
