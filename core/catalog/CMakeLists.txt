@@ -1,1 +1,1 @@
-asbuilt_module(catalog DEPS asbuilt::common)
+asbuilt_module(catalog DEPS asbuilt::common PRIVATE_DEPS nlohmann_json::nlohmann_json)
