@@ -135,6 +135,13 @@ Status Gateway::Impl::Configure() {
   http.set_write_timeout(options.write_timeout);
   http.set_keep_alive_timeout(options.keep_alive_timeout.count());
   http.set_keep_alive_max_count(static_cast<size_t>(options.keep_alive_max_requests));
+  // httplib's default also sets SO_REUSEPORT, which lets a second process
+  // bind the same port and silently take half the connections; keep only
+  // SO_REUSEADDR (a restart need not wait for TIME_WAIT).
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   http.set_tcp_nodelay(true);  // stream events and small JSON answers go out at once
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   http.new_task_queue = [this]() -> httplib::TaskQueue* {
