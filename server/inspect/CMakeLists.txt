@@ -5,6 +5,6 @@
 find_package(LibArchive REQUIRED)
 asbuilt_module(server_inspect
   DEPS asbuilt::proto asbuilt::common asbuilt::io asbuilt::geometry asbuilt::catalog
-       asbuilt::server_storage
+       asbuilt::image asbuilt::server_storage
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   TEST_DEPS LibArchive::LibArchive)

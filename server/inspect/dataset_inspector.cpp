@@ -4,7 +4,10 @@
 #include <utility>
 
 #include "asbuilt/v1/datasets.pb.h"
+#include "server/inspect/catalog_inspector.h"
 #include "server/inspect/cloud_inspector.h"
+#include "server/inspect/design_model_inspector.h"
+#include "server/inspect/image_set_inspector.h"
 
 namespace asbuilt::inspect {
 
@@ -12,14 +15,11 @@ Result<v1::DatasetMetadata> InspectDataset(storage::DatasetKind kind, const std:
                                            const Progress& progress) {
   switch (kind) {
     case storage::DatasetKind::kPointCloud: return InspectPointCloud(file, progress);
-    case storage::DatasetKind::kImageSet:
-    case storage::DatasetKind::kDesignModel:
-    case storage::DatasetKind::kPipeCatalog:
-      break;
+    case storage::DatasetKind::kImageSet: return InspectImageSet(file, progress);
+    case storage::DatasetKind::kDesignModel: return InspectDesignModel(file, progress);
+    case storage::DatasetKind::kPipeCatalog: return InspectPipeCatalog(file);
   }
-  return MakeError(ErrorCode::kUnsupportedFormat,
-                   file.string() + ": inspecting a " + std::string(storage::DatasetKindName(kind)) +
-                       " dataset is not available yet");
+  return MakeError(ErrorCode::kInternal, "unknown dataset kind");
 }
 
 std::string MediaTypeForFormat(std::string_view format) {
