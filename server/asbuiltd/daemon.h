@@ -1,23 +1,33 @@
-// The server process: serves the API on one address until SIGTERM or SIGINT,
-// then stops accepting calls, lets the ones in flight finish (bounded) and
-// returns.
+// The server process: serves the gRPC API and the HTTP gateway (REST/JSON,
+// gRPC-web, /healthz, /metrics, the dashboard folder) until SIGTERM or
+// SIGINT, then stops accepting calls, lets the ones in flight finish
+// (bounded), re-queues running jobs and returns.
 #pragma once
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "server/api/listen_address.h"
-#include "server/storage/blob_store.h"
-#include "server/storage/metadata_store.h"
+#include "server/app/service_stack.h"
 
 namespace asbuilt::daemon {
 
+struct TlsFiles {
+  std::string cert;  // PEM certificate chain
+  std::string key;   // PEM private key
+  bool enabled() const { return !cert.empty(); }
+};
+
 struct DaemonOptions {
-  api::ListenAddress listen;          // port 0: an ephemeral port
-  std::filesystem::path data_dir;     // opened and locked by the caller (storage::DataDirectory)
-  int jobs = 1;                       // jobs run at once
-  int threads_per_job = 0;            // 0 = the machine's cores / jobs
-  std::chrono::seconds shutdown_grace{10};  // in-flight calls get this long after a signal
+  api::ListenAddress listen;                 // gRPC; port 0: an ephemeral port
+  std::optional<api::ListenAddress> http;    // the HTTP gateway; nullopt = off
+  std::filesystem::path static_dir;          // served by the gateway at /; empty = none
+  std::vector<std::string> cors_origins;     // browser origins allowed to call the gateway
+  TlsFiles tls;                              // for both gRPC and HTTP when given
+  std::chrono::seconds shutdown_grace{10};   // in-flight calls get this long after a signal
 };
 
 // Exit codes of asbuiltd.
@@ -29,17 +39,15 @@ inline constexpr int kExitUsage = 2;    // bad flags
 // starts, so every thread inherits the mask and the signals reach sigwait).
 void BlockShutdownSignals();
 
-// The opened state the daemon serves from (owned by the caller, which holds
-// the data directory's lock for as long as they live).
-struct DaemonStorage {
-  storage::MetadataStore& store;
-  storage::BlobStore& blobs;
-};
+// Whether a server on these addresses must require API tokens: whenever
+// either one is reachable beyond loopback.
+bool NeedsTokens(const DaemonOptions& options);
 
-// Starts the job scheduler (which first re-queues jobs a dead server left
-// running) and serves until a shutdown signal; prints "listening on
-// HOST:PORT" (the port actually bound) on stdout once the server accepts
-// calls. Returns an exit code.
-int RunDaemon(const DaemonOptions& options, DaemonStorage storage);
+// Starts the stack (re-queues jobs a dead server left running, repairs
+// uploads), serves until a shutdown signal and prints "listening on
+// HOST:PORT" (the gRPC port actually bound), then "http listening on
+// HOST:PORT" when the gateway runs, on stdout once calls are accepted.
+// Returns an exit code.
+int RunDaemon(const DaemonOptions& options, app::ServiceStack& stack);
 
 }  // namespace asbuilt::daemon

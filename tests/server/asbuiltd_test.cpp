@@ -38,7 +38,7 @@ class Asbuiltd : public ::testing::Test {
 
   // Starts a server on 127.0.0.1:0 and returns the port it prints.
   std::unique_ptr<DaemonProcess> StartServing(int* port, std::vector<std::string> args = {}) {
-    args.insert(args.begin(), {"--listen", "127.0.0.1:0", "--data-dir", data_dir()});
+    args.insert(args.begin(), {"--listen", "127.0.0.1:0", "--http-listen", "127.0.0.1:0", "--data-dir", data_dir()});
     std::unique_ptr<DaemonProcess> process = Start(args);
     const std::optional<std::string> line = process->ReadLine(kStartTimeout);
     EXPECT_TRUE(line.has_value()) << "no 'listening on' line; stderr:\n" << process->Stderr();
@@ -46,6 +46,12 @@ class Asbuiltd : public ::testing::Test {
     const std::string text = line.value_or("");
     EXPECT_TRUE(std::regex_match(text, match, std::regex(R"(listening on 127\.0\.0\.1:(\d+))"))) << text;
     *port = match.empty() ? 0 : std::stoi(match[1].str());
+    const std::optional<std::string> http_line = process->ReadLine(kStartTimeout);
+    std::smatch http_match;
+    const std::string http_text = http_line.value_or("");
+    EXPECT_TRUE(std::regex_match(http_text, http_match, std::regex(R"(http listening on 127\.0\.0\.1:(\d+))")))
+        << http_text << "\nstderr:\n" << process->Stderr();
+    http_port_ = http_match.empty() ? 0 : std::stoi(http_match[1].str());
     return process;
   }
 
@@ -62,6 +68,7 @@ class Asbuiltd : public ::testing::Test {
   std::string data_dir() const { return dir_.File("data"); }
 
   TempDir dir_;
+  int http_port_ = 0;  // of the last StartServing
   std::string stdout_;
   std::string stderr_;
 };
@@ -186,9 +193,9 @@ TEST_F(Asbuiltd, DataDirThatIsAFileFailsToStartWithExitCode1) {
 
 TEST_F(Asbuiltd, SecondServerOnTheSameDataDirIsRefused) {
   const std::string data = dir_.File("shared-data");
-  std::unique_ptr<DaemonProcess> first = Start({"--listen", "127.0.0.1:0", "--data-dir", data});
+  std::unique_ptr<DaemonProcess> first = Start({"--listen", "127.0.0.1:0", "--http-listen", "off", "--data-dir", data});
   ASSERT_TRUE(first->ReadLine(kStartTimeout).has_value()) << first->Stderr();
-  EXPECT_EQ(RunToExit({"--listen", "127.0.0.1:0", "--data-dir", data}), 1);
+  EXPECT_EQ(RunToExit({"--listen", "127.0.0.1:0", "--http-listen", "off", "--data-dir", data}), 1);
   EXPECT_NE(stderr_.find("in use by another server"), std::string::npos) << stderr_;
   EXPECT_TRUE(fs::exists(fs::path(data) / "db"));  // the first one's store is there
   first->Signal(SIGTERM);
@@ -197,7 +204,7 @@ TEST_F(Asbuiltd, SecondServerOnTheSameDataDirIsRefused) {
 
 TEST_F(Asbuiltd, DefaultDataDirFollowsXdgDataHome) {
   const std::string xdg = dir_.File("xdg");
-  std::unique_ptr<DaemonProcess> server = Start({"--listen", "127.0.0.1:0"}, {"XDG_DATA_HOME=" + xdg});
+  std::unique_ptr<DaemonProcess> server = Start({"--listen", "127.0.0.1:0", "--http-listen", "off"}, {"XDG_DATA_HOME=" + xdg});
   const std::optional<std::string> line = server->ReadLine(kStartTimeout);
   ASSERT_TRUE(line.has_value()) << server->Stderr();
   EXPECT_TRUE(fs::is_directory(fs::path(xdg) / "asbuilt"));
@@ -207,7 +214,7 @@ TEST_F(Asbuiltd, DefaultDataDirFollowsXdgDataHome) {
 
   // Without XDG_DATA_HOME (or with a relative one, which XDG says to ignore) it is under HOME.
   const std::string home = dir_.File("home");
-  server = Start({"--listen", "127.0.0.1:0"}, {"XDG_DATA_HOME=relative/dir", "HOME=" + home});
+  server = Start({"--listen", "127.0.0.1:0", "--http-listen", "off"}, {"XDG_DATA_HOME=relative/dir", "HOME=" + home});
   ASSERT_TRUE(server->ReadLine(kStartTimeout).has_value()) << server->Stderr();
   EXPECT_TRUE(fs::is_directory(fs::path(home) / ".local/share/asbuilt"));
   server->Signal(SIGTERM);
