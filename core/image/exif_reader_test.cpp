@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/image/image_test_files.h"
 #include "tests/support/test_support.h"
 
@@ -151,6 +153,34 @@ TEST(ReadExifFile, RealBerlinPhotos) {
     EXPECT_TRUE(o->gps.has_value()) << other;
     EXPECT_EQ(o->width, 3264u);
   }
+}
+
+}  // namespace
+}  // namespace asbuilt::image
+
+namespace asbuilt::image {
+namespace {
+
+// Corrupted files (a few random bytes changed, fixed seed) either still
+// read or give kInvalidData: never a crash (the ASan build runs this too),
+// never another error class.
+TEST(ReadExifBytes, RandomCorruptionIsReadOrInvalidData) {
+  const Bytes original = MakeJpeg(800, 600, FullSpec());
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<size_t> where(0, original.size() - 1);
+  std::uniform_int_distribution<int> value(0, 255);
+  int refused = 0;
+  for (int round = 0; round < 3000; ++round) {
+    Bytes bytes = original;
+    for (int k = 0; k < 1 + round % 4; ++k) bytes[where(rng)] = static_cast<uint8_t>(value(rng));
+    auto info = ReadExifBytes(bytes, "fuzz.jpg");
+    if (!info.ok()) {
+      ++refused;
+      ASSERT_EQ(info.error().code, ErrorCode::kInvalidData) << info.error().message;
+      ASSERT_EQ(info.error().message.rfind("fuzz.jpg: ", 0), 0u) << info.error().message;
+    }
+  }
+  EXPECT_GT(refused, 0);
 }
 
 }  // namespace

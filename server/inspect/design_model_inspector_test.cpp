@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 
 #include "asbuilt/v1/datasets.pb.h"
@@ -153,6 +154,34 @@ TEST(InspectDesignModel, WrongKindAndEmpty) {
   auto e = InspectDesignModel(empty);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("empty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace asbuilt::inspect
+
+namespace asbuilt::inspect {
+namespace {
+
+// Random byte changes (fixed seed): the scan returns metadata or
+// kInvalidData naming the file, never crashes.
+TEST(InspectDesignModel, RandomCorruptionIsReadOrInvalidData) {
+  TempDir dir;
+  const std::string original = SmallIfc();
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<size_t> where(0, original.size() - 1);
+  const std::string alphabet = "#=();,'/*\\$X0A \n";
+  std::uniform_int_distribution<size_t> pick(0, alphabet.size() - 1);
+  const std::string path = dir.File("fuzz");
+  for (int round = 0; round < 1500; ++round) {
+    std::string bytes = original;
+    for (int k = 0; k < 1 + round % 3; ++k) bytes[where(rng)] = alphabet[pick(rng)];
+    WriteFile(path, bytes);
+    auto m = InspectDesignModel(path);
+    if (!m.ok()) {
+      ASSERT_EQ(m.error().code, ErrorCode::kInvalidData) << m.error().message;
+      ASSERT_NE(m.error().message.find(path), std::string::npos) << m.error().message;
+    }
+  }
 }
 
 }  // namespace
