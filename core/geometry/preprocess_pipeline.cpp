@@ -277,7 +277,9 @@ double PreprocessWork(const PreprocessOptions& options) {
 Result<PreprocessReport> RunPreprocess(PointCloud& cloud, const PreprocessOptions& options,
                                        const Progress& progress) {
   if (cloud.empty()) return MakeError(ErrorCode::kInvalidData, "preprocess: the cloud has no points");
-  if (!cloud.origin().allFinite()) return MakeError(ErrorCode::kInvalidData, "preprocess: the cloud's origin is not finite");
+  if (!cloud.origin().allFinite()) {
+    return MakeError(ErrorCode::kInvalidData, "preprocess: the cloud's origin is not finite");
+  }
   // Channel sizes must agree (kInternal); non-finite positions are the
   // "finite" step's business.
   if (Status s = cloud.Validate(); !s.ok() && s.error().code == ErrorCode::kInternal) {

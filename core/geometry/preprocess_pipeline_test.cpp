@@ -118,7 +118,8 @@ TEST(PreprocessPipeline, ProgressNamesEachStepAndNeverGoesBack) {
     EXPECT_LE(fraction, 1.0);
     last = fraction;
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"finite", "duplicates", "voxel", "outliers", "sort", "normals", "measure"}));
+  const std::vector<std::string> expected = {"finite", "duplicates", "voxel", "outliers", "sort", "normals", "measure"};
+  EXPECT_EQ(stages, expected);
   EXPECT_DOUBLE_EQ(last, 1.0);
   // The normals measured the scale; the measure step reused it.
   ASSERT_TRUE(report->normals.has_value());

@@ -58,7 +58,7 @@ struct StageBounds {
   double write_end = 0.0;
 };
 
-StageBounds Bounds(const PreprocessOptions& options) {
+StageBounds StageBoundsFor(const PreprocessOptions& options) {
   const double chain = PreprocessWork(options);
   const double total = kReadWork + chain + kWriteWork + kRegisterWork;
   StageBounds b;
@@ -118,8 +118,9 @@ void NoteSteps(jobs::JobContext& context, const PreprocessReport& report, const 
       Note(context, MessageLevel::kInfo, fmt::format("removed {} near-duplicate points ({:.1f}%, tolerance {:.3f} mm)",
                                                      removed, percent, 1000.0 * report.duplicates->tolerance));
     } else if (step.name == "voxel") {
-      Note(context, MessageLevel::kInfo, fmt::format("voxel grid {:.1f} mm: {} -> {} points",
-                                                     1000.0 * plan.options.voxel_size, step.points_in, step.points_out));
+      Note(context, MessageLevel::kInfo,
+           fmt::format("voxel grid {:.1f} mm: {} -> {} points", 1000.0 * plan.options.voxel_size, step.points_in,
+                       step.points_out));
     } else if (step.name == "outliers") {
       Note(context, MessageLevel::kInfo, fmt::format("removed {} outliers ({:.1f}%)", removed, percent));
     } else if (step.name == "normals" && report.normals) {
@@ -232,7 +233,7 @@ Status PreprocessHandler::Run(jobs::JobContext& context) {
   auto input = PointCloudInput(context, *request);
   if (!input.ok()) return input.error();
   outcome.input = std::move(input.value());
-  const StageBounds bounds = Bounds(outcome.plan.options);
+  const StageBounds bounds = StageBoundsFor(outcome.plan.options);
   const Progress& progress = context.progress();
 
   if (!progress.Update("read", 0.0)) return Cancelled("read");

@@ -253,9 +253,9 @@ TEST_F(PreprocessHandlerTest, VoxelOutputHasOnePointPerOccupiedVoxel) {
   const PointCloud out = ReadArtifactCloud(id, "cloud.ply");
   // Occupied voxels, computed as the grid does (local float offsets).
   using Cell = std::array<int64_t, 3>;
-  auto cell_of = [](const Eigen::Vector3d& local) {
-    return Cell{static_cast<int64_t>(std::floor(local.x() / kVoxel)), static_cast<int64_t>(std::floor(local.y() / kVoxel)),
-                static_cast<int64_t>(std::floor(local.z() / kVoxel))};
+  auto cell_of = [&](const Eigen::Vector3d& local) {
+    const Eigen::Vector3d c = (local / kVoxel).array().floor();
+    return Cell{static_cast<int64_t>(c.x()), static_cast<int64_t>(c.y()), static_cast<int64_t>(c.z())};
   };
   std::set<Cell> occupied;
   for (const auto& p : input.positions()) occupied.insert(cell_of(p.cast<double>()));
@@ -426,7 +426,9 @@ TEST_F(PreprocessHandlerTest, ReadsAnotherJobsArtifactAndNamesAMissingOne) {
 }
 
 TEST_F(PreprocessHandlerTest, NonFinitePointsFailWithTheirCountAndOffsetOrAreDropped) {
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 30\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 30\n"
+      "property double x\nproperty double y\nproperty double z\nend_header\n";
   for (int i = 0; i < 30; ++i) {
     const bool bad = i == 4 || i == 17;
     ply += bad ? "nan 4000000 100\n" : std::to_string(500000.0 + 0.01 * i) + " 4000000.5 100.25\n";

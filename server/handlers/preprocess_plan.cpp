@@ -66,7 +66,8 @@ Result<PreprocessPlan> PlanPreprocess(const v1::PreprocessParams& params, int th
   o.duplicates.tolerance = params.duplicate_tolerance();  // 0: FindNearDuplicates derives it
   // A negative or NaN size would silently turn the grid off.
   if (!(params.voxel_size() >= 0.0) || !std::isfinite(params.voxel_size())) {
-    return MakeError(ErrorCode::kInvalidArgument, std::string(kField) + ".voxel_size: must be a finite length >= 0 (m)");
+    return MakeError(ErrorCode::kInvalidArgument,
+                     std::string(kField) + ".voxel_size: must be a finite length >= 0 (m)");
   }
   o.voxel_size = params.voxel_size();
   o.remove_outliers = params.remove_outliers();

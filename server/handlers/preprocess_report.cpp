@@ -103,8 +103,9 @@ json ResultsJson(const PreprocessOutcome& o) {
   }
   if (o.chain.outliers) {
     const OutlierResult& r = o.chain.outliers.value();
+    const size_t in = StepInput(o, "outliers");
     j["outliers"] = {{"removed", r.outliers},
-                     {"fraction", StepInput(o, "outliers") > 0 ? double(r.outliers) / double(StepInput(o, "outliers")) : 0.0},
+                     {"fraction", in > 0 ? static_cast<double>(r.outliers) / static_cast<double>(in) : 0.0},
                      {"mean_distance_m", r.mean_distance},
                      {"stddev_distance_m", r.stddev_distance},
                      {"threshold_m", r.threshold}};
