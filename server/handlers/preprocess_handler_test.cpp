@@ -216,6 +216,36 @@ TEST_F(PreprocessHandlerTest, NormalsOnPlanesAreWithinAFewDegreesAndPositionsKee
   EXPECT_NE(std::find(names.begin(), names.end(), "normal"), names.end());
 }
 
+TEST_F(PreprocessHandlerTest, NormalsFaceAGeoreferencedViewpoint) {
+  // 3 m above the middle of the rack, in the cloud's own (global) coordinates.
+  const Eigen::Vector3d station = kGeoOrigin + Eigen::Vector3d(2.0, 1.0, 6.0);
+  v1::PreprocessParams params;
+  params.mutable_normals()->set_mode(v1::NORMALS_MODE_KNN);
+  params.mutable_normals()->set_k(16);
+  params.mutable_normals()->mutable_viewpoint()->set_x(station.x());
+  params.mutable_normals()->mutable_viewpoint()->set_y(station.y());
+  params.mutable_normals()->mutable_viewpoint()->set_z(station.z());
+  std::string id;
+  const Status status = Run(params, &id);
+  ASSERT_TRUE(status.ok()) << status.error().ToString();
+  const PointCloud out = ReadArtifactCloud(id, "cloud.ply");
+  size_t facing = 0, valid = 0, floor_down = 0;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Eigen::Vector3d n = out.normals()[i].cast<double>();
+    if (!n.allFinite()) continue;
+    ++valid;
+    facing += n.dot(station - out.GlobalPosition(i)) >= 0.0;
+    // Floor points below the station: their normals point up, to it.
+    floor_down += out.labels()[i] == synth::Label(synth::SynthClass::kGround) && n.z() < 0.0;
+  }
+  EXPECT_GT(valid, out.size() * 9 / 10);
+  EXPECT_EQ(facing, valid);
+  EXPECT_EQ(floor_down, 0u);
+  const nlohmann::json viewpoint = Report(id)["parameters"]["normals"]["viewpoint"];
+  EXPECT_DOUBLE_EQ(viewpoint[0].get<double>(), station.x());
+  EXPECT_EQ(Report(id)["parameters"]["normals"]["k"], 16);
+}
+
 TEST_F(PreprocessHandlerTest, EveryOutputFormatKeepsGeoreferencedMillimetres) {
   const PointCloud input = Input();
   for (const auto& [format, extension, media] :
