@@ -1,13 +1,16 @@
 # Integration tests of the server as a user runs it: the real asbuiltd binary
-# started as a child process on an ephemeral loopback port, driven by a real
-# gRPC client.
+# started as a child process on ephemeral loopback ports, driven by a real
+# gRPC client, plain HTTP/JSON and hand-framed gRPC-web, killed and restarted.
 if(NOT TARGET asbuiltd)
   return()
 endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB_TESTS REQUIRED IMPORTED_TARGET cpp-httplib)
 file(GLOB server_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(asbuilt_server_integration_tests ${server_test_sources})
 target_link_libraries(asbuilt_server_integration_tests PRIVATE
-  asbuilt::server_api asbuilt_test_support GTest::gtest_main)
+  asbuilt::server_api asbuilt::server_storage asbuilt::proto asbuilt::io asbuilt::cloud asbuilt_test_support
+  PkgConfig::CPP_HTTPLIB_TESTS nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(asbuilt_server_integration_tests PRIVATE
   ASBUILTD_PATH="$<TARGET_FILE:asbuiltd>")
 add_dependencies(asbuilt_server_integration_tests asbuiltd)

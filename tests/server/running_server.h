@@ -1,0 +1,166 @@
+// A real asbuiltd child process on ephemeral loopback ports (gRPC and HTTP)
+// with stubs to it, for end-to-end tests: started, killed with SIGKILL or
+// stopped with SIGTERM, and started again on the same data directory.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "asbuilt/v1/artifacts.grpc.pb.h"
+#include "asbuilt/v1/datasets.grpc.pb.h"
+#include "asbuilt/v1/health.grpc.pb.h"
+#include "asbuilt/v1/jobs.grpc.pb.h"
+#include "core/cloud/point_cloud.h"
+#include "core/io/cloud_io.h"
+#include "tests/server/daemon_process.h"
+
+namespace asbuilt::testing {
+
+inline constexpr auto kServerStartTimeout = std::chrono::seconds(30);
+
+class RunningServer {
+ public:
+  RunningServer(std::string data_dir, std::string log_path, std::vector<std::string> extra_args = {})
+      : data_dir_(std::move(data_dir)), log_path_(std::move(log_path)), extra_args_(std::move(extra_args)) {}
+  ~RunningServer() { Kill(); }
+
+  // Starts (or restarts) the server; false with a test failure if it does not come up.
+  bool Start() {
+    std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--http-listen", "127.0.0.1:0", "--data-dir",
+                                     data_dir_, "--log-level", "debug"};
+    args.insert(args.end(), extra_args_.begin(), extra_args_.end());
+    process_ = std::make_unique<DaemonProcess>(ASBUILTD_PATH, args, log_path_ + "." + std::to_string(starts_++));
+    if (!process_->started()) {
+      ADD_FAILURE() << process_->start_error();
+      return false;
+    }
+    grpc_port_ = ReadPort(R"(listening on 127\.0\.0\.1:(\d+))");
+    http_port_ = ReadPort(R"(http listening on 127\.0\.0\.1:(\d+))");
+    if (grpc_port_ == 0 || http_port_ == 0) return false;
+    grpc::ChannelArguments args_for_channel;
+    args_for_channel.SetMaxReceiveMessageSize(8 << 20);
+    channel_ = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(grpc_port_), grpc::InsecureChannelCredentials(),
+                                         args_for_channel);
+    datasets = v1::DatasetService::NewStub(channel_);
+    jobs = v1::JobService::NewStub(channel_);
+    artifacts = v1::ArtifactService::NewStub(channel_);
+    health = v1::HealthService::NewStub(channel_);
+    return true;
+  }
+
+  // SIGKILL: no clean-up of any kind, as a crash or the OOM killer.
+  void Kill() {
+    if (!process_) return;
+    process_->Signal(SIGKILL);
+    process_->Wait(std::chrono::seconds(30));
+    process_.reset();
+  }
+
+  // SIGTERM; the exit code.
+  std::optional<int> Stop() {
+    if (!process_) return std::nullopt;
+    process_->Signal(SIGTERM);
+    auto code = process_->Wait(std::chrono::seconds(60));
+    process_.reset();
+    return code;
+  }
+
+  std::string Stderr() const { return process_ ? process_->Stderr() : ""; }
+  int grpc_port() const { return grpc_port_; }
+  int http_port() const { return http_port_; }
+  std::shared_ptr<grpc::Channel> channel() const { return channel_; }
+
+  std::unique_ptr<v1::DatasetService::Stub> datasets;
+  std::unique_ptr<v1::JobService::Stub> jobs;
+  std::unique_ptr<v1::ArtifactService::Stub> artifacts;
+  std::unique_ptr<v1::HealthService::Stub> health;
+
+ private:
+  int ReadPort(const char* pattern) {
+    const std::optional<std::string> line = process_->ReadLine(kServerStartTimeout);
+    std::smatch match;
+    const std::string text = line.value_or("");
+    if (!std::regex_match(text, match, std::regex(pattern))) {
+      ADD_FAILURE() << "expected '" << pattern << "', got '" << text << "'; stderr:\n" << process_->Stderr();
+      return 0;
+    }
+    return std::stoi(match[1].str());
+  }
+
+  std::string data_dir_;
+  std::string log_path_;
+  std::vector<std::string> extra_args_;
+  int starts_ = 0;
+  std::unique_ptr<DaemonProcess> process_;
+  int grpc_port_ = 0;
+  int http_port_ = 0;
+  std::shared_ptr<grpc::Channel> channel_;
+};
+
+inline std::unique_ptr<grpc::ClientContext> CallContext(std::chrono::seconds deadline = std::chrono::seconds(60)) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() + deadline);
+  return context;
+}
+
+// Polls GetJob until the job is final (or about a minute passes).
+inline v1::Job WaitFinal(v1::JobService::Stub& jobs, const std::string& id) {
+  v1::Job job;
+  for (int i = 0; i < 3000; ++i) {
+    v1::GetJobRequest request;
+    request.set_id(id);
+    auto context = CallContext();
+    EXPECT_TRUE(jobs.GetJob(context.get(), request, &job).ok());
+    if (job.state() >= v1::JOB_STATE_SUCCEEDED) return job;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "job " << id << " did not finish";
+  return job;
+}
+
+inline std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A georeferenced box room (floor, four walls) of about n points as binary PLY.
+inline std::string WriteRoomPly(const std::string& path, size_t n) {
+  PointCloud cloud;
+  const Eigen::Vector3d origin(500000.0, 4000000.0, 100.0);
+  cloud.SetOrigin(origin);
+  const size_t per_face = n / 5;
+  const int side = static_cast<int>(std::sqrt(static_cast<double>(per_face)));
+  for (int face = 0; face < 5; ++face) {
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) {
+        const double u = 10.0 * i / side;
+        const double v = 10.0 * j / side;
+        const double noise = 0.0005 * std::sin(i * 12.9898 + j * 78.233 + face);
+        Eigen::Vector3d p;
+        switch (face) {
+          case 0: p = {u, v, noise}; break;
+          case 1: p = {u, noise, v * 0.3}; break;
+          case 2: p = {u, 10.0 + noise, v * 0.3}; break;
+          case 3: p = {noise, u, v * 0.3}; break;
+          default: p = {10.0 + noise, u, v * 0.3}; break;
+        }
+        cloud.AddGlobal(origin + p);
+      }
+    }
+  }
+  EXPECT_TRUE(io::WritePointCloud(path, cloud).ok());
+  return ReadWholeFile(path);
+}
+
+}  // namespace asbuilt::testing
