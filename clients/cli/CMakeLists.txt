@@ -8,14 +8,12 @@ asbuilt_module(client_cli
 
 add_subdirectory(run)
 
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/main/asbuilt_main.cpp")
 add_executable(asbuilt main/asbuilt_main.cpp)
 target_include_directories(asbuilt PRIVATE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(asbuilt PRIVATE asbuilt::client_cli CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(asbuilt PRIVATE asbuilt::client_cli asbuilt::server_api CLI11::CLI11 spdlog::spdlog)
 if(TARGET asbuilt::client_cli_run)
   target_link_libraries(asbuilt PRIVATE asbuilt::client_cli_run)
   target_compile_definitions(asbuilt PRIVATE ASBUILT_CLI_WITH_RUN=1)
 endif()
 set_target_properties(asbuilt PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 asbuilt_warnings(asbuilt)
-endif()
