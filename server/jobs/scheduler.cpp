@@ -129,6 +129,16 @@ void Scheduler::RunJob(JobRecord job) {
            false);
     return;
   }
+  // A run cut short by a crash may have stored some artifacts: this run
+  // writes them again, from its inputs.
+  if (job.attempts > 0) {
+    auto cleared = store_.DeleteJobOutputs(job.id);
+    if (!cleared.ok()) {
+      Finish(job, cleared.error(), false);
+      return;
+    }
+    if (*cleared > 0) spdlog::info("job {}: dropped {} output(s) of the interrupted run", job.id, *cleared);
+  }
   JobContext context(store_, blobs_, job, options_.threads_per_job, options_.progress_interval,
                      [this] { return stopping(); });
   const Status outcome = RunHandler(*handler, context);

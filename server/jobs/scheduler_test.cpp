@@ -357,12 +357,34 @@ TEST_F(SchedulerTest, JobLeftRunningByADeadServerIsRerunOnStart) {
   auto claimed = store_->ClaimNextJob("dead-server-1");  // the old server took it, then died
   ASSERT_TRUE(claimed.ok() && claimed->has_value());
   ASSERT_TRUE(store_->UpdateJobProgress(id, "halfway", 0.5).ok());
+  // It had stored one of its two artifacts, and a dataset from it, when it died.
+  auto blob = blobs_->PutBytes("half of a run");
+  ASSERT_TRUE(blob.ok());
+  storage::ArtifactRecord early;
+  early.id = storage::NewId(storage::IdKind::kArtifact);
+  early.job_id = id;
+  early.name = "params.bin";
+  early.media_type = "application/octet-stream";
+  early.sha256 = blob->sha256;
+  early.size = blob->size;
+  ASSERT_TRUE(store_->AddArtifact(early).ok());
+  storage::DatasetRecord registered;
+  registered.id = storage::NewId(storage::IdKind::kDataset);
+  registered.name = "from the first run";
+  registered.files.push_back(storage::DatasetFile{"params.bin", blob->sha256, blob->size, "application/octet-stream"});
+  registered.source_job_id = id;
+  registered.source_artifact = "params.bin";
+  ASSERT_TRUE(store_->InsertDataset(registered).ok());
   OpenStore();  // as after a restart
   ASSERT_EQ(Job(id).state, JobState::kRunning);
   StartScheduler(1);
   ASSERT_TRUE(WaitForState(id, JobState::kSucceeded));
   const JobRecord job = Job(id);
   EXPECT_EQ(job.attempts, 1);
+  EXPECT_EQ(store_->GetDataset(registered.id).error().code, ErrorCode::kNotFound);
+  const auto artifacts = store_->ListArtifacts(id);
+  ASSERT_TRUE(artifacts.ok());
+  for (const auto& a : *artifacts) EXPECT_NE(a.sha256, blob->sha256) << a.name;
   EXPECT_TRUE(HasMessage(id, "the server stopped while this job ran"));
   EXPECT_EQ(store_->ListArtifacts(id)->size(), 2u);
 }

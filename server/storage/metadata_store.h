@@ -205,6 +205,11 @@ class MetadataStore {
   // many were re-queued.
   virtual Result<int> RequeueInterruptedJobs(int max_attempts) = 0;
 
+  // What an earlier, interrupted run of a running job left: its artifacts
+  // and the datasets it registered (except those a queued or running job
+  // already reads), so the new run starts clean. kFailedPrecondition unless
+  // the job is running. Returns how many records went.
+  virtual Result<int> DeleteJobOutputs(std::string_view job_id) = 0;
   // Artifacts. Add: the job must exist, the blob must be stored
   // (kFailedPrecondition), the name must be new for the job (kAlreadyExists).
   virtual Result<ArtifactRecord> AddArtifact(ArtifactRecord record) = 0;

@@ -231,6 +231,34 @@ Result<JobRecord> SqliteMetadataStore::GetJob(std::string_view id) {
   return std::move(*found);
 }
 
+Result<int> SqliteMetadataStore::DeleteJobOutputs(std::string_view job_id) {
+  if (auto st = ValidateId(job_id, IdKind::kJob, "job_id"); !st.ok()) return st.error();
+  int deleted = 0;
+  auto st = WriteTx([&](SqliteConnection& c) -> Status {
+    auto job = LoadJob(c, job_id);
+    if (!job.ok()) return job.error();
+    if (!*job) return NotFoundError("job", job_id);
+    if ((*job)->state != JobState::kRunning) {
+      return MakeError(ErrorCode::kFailedPrecondition, "job " + std::string(job_id) + " is " +
+                                                           std::string(JobStateName((*job)->state)) +
+                                                           "; only a running job's earlier outputs are cleared");
+    }
+    auto artifacts = c.Query("DELETE FROM artifacts WHERE job_id = ?");
+    if (!artifacts.ok()) return artifacts.error();
+    if (auto run = artifacts->Bind(1, job_id).Run(); !run.ok()) return run;
+    deleted += c.Changes();
+    auto datasets = c.Query(
+        "DELETE FROM datasets WHERE source_job_id = ?1 AND id NOT IN (SELECT i.dataset_id FROM job_inputs i "
+        "JOIN jobs j ON j.id = i.job_id WHERE j.state IN ('queued', 'running'))");
+    if (!datasets.ok()) return datasets.error();
+    if (auto run = datasets->Bind(1, job_id).Run(); !run.ok()) return run;
+    deleted += c.Changes();
+    return Status::Ok();
+  });
+  if (!st.ok()) return st.error();
+  return deleted;
+}
+
 Result<std::vector<JobCount>> SqliteMetadataStore::CountJobs() {
   std::vector<JobCount> counts;
   auto st = ReadTx([&](SqliteConnection& c) -> Status {

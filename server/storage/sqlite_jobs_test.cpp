@@ -195,6 +195,17 @@ TEST_F(SqliteJobsTest, CountJobsGroupsByTypeAndState) {
   EXPECT_EQ(counts->size(), 3u);  // measure running (the oldest), measure queued, preprocess queued
 }
 
+TEST_F(SqliteJobsTest, DeleteJobOutputsOnlyForARunningJob) {
+  const std::string id = Submit();
+  EXPECT_EQ(store_->DeleteJobOutputs(id).error().code, ErrorCode::kFailedPrecondition);  // queued
+  ASSERT_EQ(ClaimId(), id);
+  auto none = store_->DeleteJobOutputs(id);
+  ASSERT_TRUE(none.ok()) << none.error().ToString();
+  EXPECT_EQ(*none, 0);
+  EXPECT_EQ(store_->DeleteJobOutputs("job_00000000000000000000000000000000").error().code, ErrorCode::kNotFound);
+  EXPECT_EQ(store_->DeleteJobOutputs("../x").error().code, ErrorCode::kInvalidArgument);
+}
+
 TEST_F(SqliteJobsTest, DependentJobWaitsForItsDependencyToSucceed) {
   const std::string reconstruct = Submit(0, {}, "reconstruct");
   const std::string measure = Submit(50, {reconstruct}, "measure");
