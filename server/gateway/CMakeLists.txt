@@ -16,3 +16,14 @@ asbuilt_module(server_gateway
   DEPS asbuilt::proto asbuilt::common asbuilt::server_api
   PRIVATE_DEPS PkgConfig::CPP_HTTPLIB OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json spdlog::spdlog
   TEST_DEPS PkgConfig::CPP_HTTPLIB OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json)
+
+# The end-to-end tests against the real services need app::ServiceStack
+# (server/app, configured before this folder); without it they are left out.
+if(TARGET asbuilt_server_gateway_tests)
+  if(TARGET asbuilt_server_app)
+    target_link_libraries(asbuilt_server_gateway_tests PRIVATE asbuilt::server_app asbuilt::server_storage
+                          asbuilt::io asbuilt::cloud)
+  else()
+    set_source_files_properties(gateway_services_test.cpp PROPERTIES HEADER_FILE_ONLY ON)
+  endif()
+endif()
