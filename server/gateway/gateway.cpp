@@ -69,7 +69,8 @@ Status ValidateOptions(const GatewayOptions& options) {
     return MakeError(ErrorCode::kInvalidArgument, "gateway: TLS needs both a certificate and a key file");
   }
   if (options.threads < 1 || options.max_queued_connections < 1 || options.keep_alive_max_requests < 1) {
-    return MakeError(ErrorCode::kInvalidArgument, "gateway: threads, queued connections and keep-alive requests must be >= 1");
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "gateway: threads, queued connections and keep-alive requests must be >= 1");
   }
   if (options.max_body_bytes == 0 || options.max_header_bytes == 0) {
     return MakeError(ErrorCode::kInvalidArgument, "gateway: body and header limits must be > 0");
@@ -77,7 +78,8 @@ Status ValidateOptions(const GatewayOptions& options) {
   if (!options.static_dir.empty()) {
     std::error_code error;
     if (!std::filesystem::is_directory(options.static_dir, error)) {
-      return MakeError(ErrorCode::kNotFound, "gateway: static folder " + options.static_dir.string() + " is not a folder");
+      return MakeError(ErrorCode::kNotFound,
+                       "gateway: static folder " + options.static_dir.string() + " is not a folder");
     }
   }
   return Status::Ok();

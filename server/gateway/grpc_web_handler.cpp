@@ -49,10 +49,13 @@ grpc::Status RequestMessage(Encoding encoding, const std::string& body, size_t m
   std::string bytes;
   if (encoding == Encoding::kText) {
     Result<std::string> decoded = Base64Decode(body);
-    if (!decoded.ok()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "grpc-web-text body: " + decoded.error().message);
+    if (!decoded.ok()) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "grpc-web-text body: " + decoded.error().message);
+    }
     bytes = std::move(decoded.value());
   }
-  Result<std::vector<GrpcWebFrame>> frames = ParseGrpcWebFrames(encoding == Encoding::kText ? bytes : body, max_frame_bytes);
+  const std::string& framed = encoding == Encoding::kText ? bytes : body;
+  Result<std::vector<GrpcWebFrame>> frames = ParseGrpcWebFrames(framed, max_frame_bytes);
   if (!frames.ok()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, frames.error().message);
   int data_frames = 0;
   for (GrpcWebFrame& frame : frames.value()) {

@@ -42,7 +42,8 @@ TEST(JsonTranscoding, BadQueryValuesNameTheParameterAndValue) {
       {{{"pageSize", ""}}, "query parameter 'pageSize'"},
       {{{"state", "DONE"}}, "'DONE' is not a value of asbuilt.v1.JobState"},
       {{{"state", "77"}}, "'77' is not a value of asbuilt.v1.JobState"},
-      {{{"pagesize", "1"}}, "unknown query parameter 'pagesize' for GET /v1/jobs (it takes pageSize, pageToken, state, type)"},
+      {{{"pagesize", "1"}},
+       "unknown query parameter 'pagesize' for GET /v1/jobs (it takes pageSize, pageToken, state, type)"},
       {{{"pageSize", "1"}, {"pageSize", "2"}}, "query parameter 'pageSize' given more than once"},
   };
   for (const Case& c : cases) {

@@ -45,9 +45,10 @@ TEST_F(StaticFilesTest, ServesFilesAndFolderIndexes) {
 
 TEST_F(StaticFilesTest, RefusesEverythingThatCouldLeaveTheFolder) {
   const StaticFiles files(root_);
-  for (const std::string& bad : std::vector<std::string>{"/../secret.txt", "/assets/../../secret.txt", "/..", "/./index.html", "//etc/passwd", "/assets//app.js",
-        "/leak.txt", "/up/secret.txt", "/.env", "/assets\\..\\..\\secret.txt",
-        std::string("/index.html\0.png", 16), "index.html", "", "/../../../../../../etc/passwd"}) {
+  for (const std::string& bad : std::vector<std::string>{
+           "/../secret.txt", "/assets/../../secret.txt", "/..", "/./index.html", "//etc/passwd", "/assets//app.js",
+           "/leak.txt", "/up/secret.txt", "/.env", "/assets\\..\\..\\secret.txt",
+           std::string("/index.html\0.png", 16), "index.html", "", "/../../../../../../etc/passwd"}) {
     EXPECT_FALSE(files.Resolve(bad).has_value()) << bad;
   }
 }
