@@ -382,7 +382,7 @@ Result<std::unique_ptr<Gateway>> Gateway::Start(GatewayOptions options) {
     impl->Stop();
     return step.error();
   }
-  spdlog::info("gateway: serving {}://{}:{}", impl->options.tls_cert.empty() ? "http" : "https", impl->options.host,
+  spdlog::debug("gateway: serving {}://{}:{}", impl->options.tls_cert.empty() ? "http" : "https", impl->options.host,
                impl->port);
   return std::unique_ptr<Gateway>(new Gateway(std::move(impl)));
 }

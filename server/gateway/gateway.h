@@ -39,8 +39,8 @@ struct GatewayOptions {
   // Limits, so a slow or malicious client cannot exhaust memory or threads.
   size_t max_body_bytes = size_t{8} << 20;   // request bodies (413 beyond); the gRPC message limit
   size_t max_header_bytes = size_t{64} << 10;  // all request headers together (431 beyond)
-  int threads = 32;                          // connections served at once (each stream holds one)
-  int max_queued_connections = 128;          // accepted, waiting for a thread; then the accept loop waits
+  int threads = 64;                          // connections served at once (each open stream holds one)
+  int max_queued_connections = 256;          // accepted, waiting for a thread; then the accept loop waits
   std::chrono::seconds read_timeout{15};     // per socket read (a stalled upload body gives up)
   std::chrono::seconds write_timeout{30};    // per socket write (a client that stops reading)
   std::chrono::seconds keep_alive_timeout{5};

@@ -357,6 +357,9 @@ TEST_F(GatewayQueuedJobTest, OpenStreamsEndOnDeadlineAndOnStop) {
     });
   });
   while (lines.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  auto metrics = Http().Get("/metrics");  // the open watch and this request
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(metrics->body.find("asbuilt_http_requests_in_flight 2\n"), std::string::npos) << metrics->body;
   gateway_->Stop();
   watcher.join();
   EXPECT_GE(lines.load(), 1);
