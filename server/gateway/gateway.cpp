@@ -30,6 +30,7 @@ constexpr size_t kStaticReadBytes = 64 * 1024;
 // thread, one request at a time).
 struct RequestTrace {
   bool in_flight = false;
+  bool counted = false;
   std::string route;
 };
 thread_local RequestTrace tl_trace;
@@ -110,6 +111,7 @@ struct Gateway::Impl {
   void Stop();
 
   httplib::Server::HandlerResponse PreRoute(const httplib::Request& request, httplib::Response& response);
+  void PostRoute(const httplib::Response& response);
   void Log(const httplib::Request& request, const httplib::Response& response);
   void Dispatch(const httplib::Request& request, httplib::Response& response);
   void HandleOptions(const httplib::Request& request, httplib::Response& response);
@@ -156,6 +158,7 @@ Status Gateway::Impl::Configure() {
   http.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
     return PreRoute(request, response);
   });
+  http.set_post_routing_handler([this](const httplib::Request&, httplib::Response& response) { PostRoute(response); });
   http.set_logger([this](const httplib::Request& request, const httplib::Response& response) { Log(request, response); });
   http.set_error_handler(httplib::Server::HandlerWithResponse(
       [this](const httplib::Request& request, httplib::Response& response) {
@@ -237,6 +240,7 @@ void Gateway::Impl::Stop() {
 httplib::Server::HandlerResponse Gateway::Impl::PreRoute(const httplib::Request& request, httplib::Response& response) {
   if (!tl_trace.in_flight) context.metrics.RequestStarted();
   tl_trace.in_flight = true;
+  tl_trace.counted = false;
   tl_trace.route = RouteLabel(request);
   // Byte ranges are for static files only: on an API response httplib would
   // cut the JSON. Downloads resume with ?offset=N. (The request object is
@@ -250,8 +254,22 @@ httplib::Server::HandlerResponse Gateway::Impl::PreRoute(const httplib::Request&
   return httplib::Server::HandlerResponse::Unhandled;
 }
 
-void Gateway::Impl::Log(const httplib::Request& request, const httplib::Response& response) {
+// Runs once the status is final, just before the response is written: the
+// request is counted now, so a client that has its answer always finds it
+// in /metrics. An answer already in memory is no longer in flight; a
+// streamed one is until its last byte (Log).
+void Gateway::Impl::PostRoute(const httplib::Response& response) {
   context.metrics.Count(tl_trace.in_flight ? tl_trace.route : std::string("unmatched"), response.status);
+  tl_trace.counted = true;
+  if (tl_trace.in_flight && !response.content_provider_) {
+    context.metrics.RequestFinished();
+    tl_trace.in_flight = false;
+  }
+}
+
+void Gateway::Impl::Log(const httplib::Request& request, const httplib::Response& response) {
+  if (!tl_trace.counted) context.metrics.Count("unmatched", response.status);
+  tl_trace.counted = false;
   if (tl_trace.in_flight) context.metrics.RequestFinished();
   tl_trace.in_flight = false;
   spdlog::debug("gateway: {} {} -> {}", request.method, request.path, response.status);

@@ -402,15 +402,24 @@ TEST_F(GatewayTokenTest, AuthorizationHeaderIsForwarded) {
 
 TEST_F(GatewayServicesTest, MetricsIncludeTheStacksText) {
   ASSERT_EQ(Http().Get("/v1/jobs")->status, 200);
-  auto metrics = Http().Get("/metrics");
-  ASSERT_TRUE(metrics);
-  EXPECT_EQ(metrics->status, 200);
-  // The call went through the real service: the stack's own RPC counters saw it.
-  const size_t rpc = metrics->body.find("asbuilt_rpc_requests_total{method=\"");
-  ASSERT_NE(rpc, std::string::npos) << metrics->body;
-  EXPECT_NE(metrics->body.find("ListJobs", rpc), std::string::npos) << metrics->body;
-  EXPECT_NE(metrics->body.find("asbuilt_http_requests_total{route=\"GET /v1/jobs\",code=\"200\"} 1"), std::string::npos)
-      << metrics->body;
+  // The call went through the real service: the stack's own RPC counters
+  // see it (they count when the server side finishes, which may be just
+  // after the client has its answer, so look a few times).
+  std::string text;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    auto metrics = Http().Get("/metrics");
+    ASSERT_TRUE(metrics);
+    ASSERT_EQ(metrics->status, 200);
+    text = metrics->body;
+    const size_t rpc = text.find("asbuilt_rpc_requests_total{method=\"");
+    if (rpc != std::string::npos && text.find("ListJobs", rpc) != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const size_t rpc = text.find("asbuilt_rpc_requests_total{method=\"");
+  ASSERT_NE(rpc, std::string::npos) << text;
+  EXPECT_NE(text.find("ListJobs", rpc), std::string::npos) << text;
+  EXPECT_NE(text.find("asbuilt_http_requests_total{route=\"GET /v1/jobs\",code=\"200\"} 1"), std::string::npos)
+      << text;
 }
 
 }  // namespace
