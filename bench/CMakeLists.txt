@@ -2,6 +2,7 @@
 # Not tests: they print numbers and ratios (docs/performance.md). Executables
 # land in build/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+add_subdirectory(server_load)
 find_package(PCL 1.13 QUIET COMPONENTS common io features kdtree search)
 find_package(Open3D QUIET)
 find_package(OpenMP QUIET)

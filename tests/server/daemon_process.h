@@ -24,6 +24,7 @@ class DaemonProcess {
   DaemonProcess& operator=(const DaemonProcess&) = delete;
 
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   const std::string& start_error() const { return start_error_; }
 
   // The next line of stdout without its '\n'; nullopt at end of file or when

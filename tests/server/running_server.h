@@ -21,9 +21,8 @@
 #include "asbuilt/v1/datasets.grpc.pb.h"
 #include "asbuilt/v1/health.grpc.pb.h"
 #include "asbuilt/v1/jobs.grpc.pb.h"
-#include "core/cloud/point_cloud.h"
-#include "core/io/cloud_io.h"
 #include "tests/server/daemon_process.h"
+#include "tests/server/room_cloud.h"
 
 namespace asbuilt::testing {
 
@@ -77,6 +76,7 @@ class RunningServer {
   }
 
   std::string Stderr() const { return process_ ? process_->Stderr() : ""; }
+  int pid() const { return process_ ? static_cast<int>(process_->pid()) : -1; }
   int grpc_port() const { return grpc_port_; }
   int http_port() const { return http_port_; }
   std::shared_ptr<grpc::Channel> channel() const { return channel_; }
@@ -134,32 +134,9 @@ inline std::string ReadWholeFile(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// A georeferenced box room (floor, four walls) of about n points as binary PLY.
+// A georeferenced box room (see room_cloud.h) of about n points as binary PLY; its bytes.
 inline std::string WriteRoomPly(const std::string& path, size_t n) {
-  PointCloud cloud;
-  const Eigen::Vector3d origin(500000.0, 4000000.0, 100.0);
-  cloud.SetOrigin(origin);
-  const size_t per_face = n / 5;
-  const int side = static_cast<int>(std::sqrt(static_cast<double>(per_face)));
-  for (int face = 0; face < 5; ++face) {
-    for (int i = 0; i < side; ++i) {
-      for (int j = 0; j < side; ++j) {
-        const double u = 10.0 * i / side;
-        const double v = 10.0 * j / side;
-        const double noise = 0.0005 * std::sin(i * 12.9898 + j * 78.233 + face);
-        Eigen::Vector3d p;
-        switch (face) {
-          case 0: p = {u, v, noise}; break;
-          case 1: p = {u, noise, v * 0.3}; break;
-          case 2: p = {u, 10.0 + noise, v * 0.3}; break;
-          case 3: p = {noise, u, v * 0.3}; break;
-          default: p = {10.0 + noise, u, v * 0.3}; break;
-        }
-        cloud.AddGlobal(origin + p);
-      }
-    }
-  }
-  EXPECT_TRUE(io::WritePointCloud(path, cloud).ok());
+  EXPECT_TRUE(WriteRoomCloud(path, n)) << path;
   return ReadWholeFile(path);
 }
 
