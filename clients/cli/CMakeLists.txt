@@ -17,3 +17,13 @@ if(TARGET asbuilt::client_cli_run)
 endif()
 set_target_properties(asbuilt PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 asbuilt_warnings(asbuilt)
+
+# The client as a user runs it, against a real asbuiltd on an ephemeral port
+# (tests/cli/asbuilt_client.sh). asbuilt-synth (tools/) makes its clouds; the
+# tools folder is added after this one, hence the generator expression.
+if(ASBUILT_BUILD_TESTS AND TARGET asbuiltd)
+  add_test(NAME cli.asbuilt_client
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/cli/asbuilt_client.sh"
+                   $<TARGET_FILE:asbuilt> $<TARGET_FILE:asbuiltd> $<TARGET_FILE:asbuilt-synth>)
+  set_tests_properties(cli.asbuilt_client PROPERTIES LABELS cli TIMEOUT 600)
+endif()

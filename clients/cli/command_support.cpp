@@ -39,14 +39,12 @@ int ReportJobOutcome(const v1::Job& job, bool json) {
 void AddJobParamsOptions(CLI::App& command, JobParamsFlags& flags) {
   command.add_option("--params", flags.params_file, "JSON file of the type's parameters (e.g. PreprocessParams), "
                                                     "protobuf JSON mapping")
-      ->check(CLI::ExistingFile)
       ->group("Parameters");
   command.add_option("--set", flags.sets, "FIELD=VALUE of the type's parameters, after --params; nested with '.', "
                                           "lists as name[i] (e.g. --set voxel_size=0.01 --set outliers.k=30); "
                                           "--list-params shows every field")
       ->group("Parameters");
   command.add_option("--seeds", flags.seeds_file, "JSON array of SeedGroup: picks in the dataset's coordinates")
-      ->check(CLI::ExistingFile)
       ->group("Parameters");
   command.add_option("--priority", flags.priority, "higher runs first, -100..100")
       ->check(CLI::Range(-100, 100))

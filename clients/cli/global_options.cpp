@@ -17,7 +17,6 @@ void AddGlobalOptions(CLI::App& app, GlobalOptions& options) {
       ->group("Connection");
   app.add_flag("--tls", options.tls, "connect with TLS (system roots unless --ca-cert)")->group("Connection");
   app.add_option("--ca-cert", options.ca_cert, "PEM file of the CA that signed the server's certificate (implies --tls)")
-      ->check(CLI::ExistingFile)
       ->group("Connection");
   app.add_option("--timeout", options.timeout_seconds, "seconds per request (not for streams); 0 = no limit")
       ->check(CLI::Range(0.0, 86400.0))

@@ -51,7 +51,7 @@ void AddUploadCommand(CLI::App& app, CommandContext& context) {
   auto flags = std::make_shared<UploadFlags>();
   CLI::App* command = app.add_subcommand("upload", "upload a file as a dataset (resumable: run it again after an "
                                                    "interruption); prints the dataset id");
-  command->add_option("file", flags->file, "the file")->required()->check(CLI::ExistingFile);
+  command->add_option("file", flags->file, "the file")->required();
   command->add_option("--kind", flags->kind, "point_cloud, image_set, design_model or pipe_catalog")
       ->required()
       ->check(CLI::IsMember({"point_cloud", "image_set", "design_model", "pipe_catalog"}));

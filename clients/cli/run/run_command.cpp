@@ -98,7 +98,7 @@ void AddRunCommand(CLI::App& app, CommandContext& context) {
                                                 "server on a private store); writes the artifacts to --out");
   command->add_option("type", flags->type, "job type")->required()->check(CLI::IsMember(JobTypeNames()));
   command->add_option("--in", flags->inputs, "input file, its kind guessed from the name, or KIND:FILE")->required();
-  command->add_option("--catalog", flags->catalog, "a pipe catalog (CSV/JSON) for fit_pipes")->check(CLI::ExistingFile);
+  command->add_option("--catalog", flags->catalog, "a pipe catalog (CSV/JSON) for fit_pipes");
   command->add_option("--out,-o", flags->out_dir, "folder for the artifacts (created when missing)")->required();
   AddJobParamsOptions(*command, flags->params);
   command->add_option("--data-dir", flags->data_dir, "keep the store in this folder (default: a temporary one)");
