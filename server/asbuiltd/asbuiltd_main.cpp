@@ -78,7 +78,10 @@ void AddFlags(CLI::App& app, Flags& flags) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
   app.set_version_flag("--version", std::string(asbuilt::api::ServerVersion()));
+  // --data-dir and --log-level may also follow the subcommand.
+  app.fallthrough();
   CLI::App* tokens = app.add_subcommand("tokens", "manage API tokens (works while the server runs)");
+  tokens->fallthrough();
   tokens->require_subcommand(1);
   CLI::App* add = tokens->add_subcommand("add", "create a token and print its secret once");
   add->add_option("NAME", flags.token.name, "who or what uses it")->required();

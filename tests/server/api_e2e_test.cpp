@@ -216,6 +216,39 @@ TEST_F(ApiEndToEnd, RestErrorsCarryTheGrpcCodeAndTheFieldAndTheServerKeepsServin
   EXPECT_NE(metrics->body.find("asbuilt_queue_jobs"), std::string::npos);
 }
 
+TEST_F(ApiEndToEnd, EveryJobTypesParametersAreValidatedNamingTheField) {
+  httplib::Client http = Http();
+  const std::string ds = "ds_00000000000000000000000000000000";
+  const json input = {{{"datasetId", ds}}};
+  const std::vector<std::pair<json, std::string>> cases = {
+      {{{"type", "JOB_TYPE_RECONSTRUCT"}, {"inputs", input}, {"params", {{"reconstruct", {{"maxFeatures", 5}}}}}},
+       "params.reconstruct.max_features"},
+      {{{"type", "JOB_TYPE_PREPROCESS"}, {"inputs", input}, {"params", {{"preprocess", {{"voxelSize", "NaN"}}}}}},
+       "params.preprocess.voxel_size"},
+      {{{"type", "JOB_TYPE_SEGMENT"}, {"inputs", input}, {"params", {{"segment", {{"regionGrowing", {{"k", 1}}}}}}}},
+       "params.segment.region_growing.k"},
+      {{{"type", "JOB_TYPE_FIT_PIPES"}, {"inputs", input}, {"params", {{"fitPipes", {{"snapTolerance", 7}}}}}},
+       "params.fit_pipes.snap_tolerance"},
+      {{{"type", "JOB_TYPE_MEASURE"},
+        {"inputs", input},
+        {"seeds",
+         {{{"role", "SEED_ROLE_GROUND"}, {"points", {{{"x", 0}, {"y", 0}, {"z", 0}}}}},
+          {{"role", "SEED_ROLE_COMPONENT"}, {"points", {{{"x", 1}, {"y", 1}, {"z", 1}}}}}}},
+        {"params", {{"measure", {{"coplanarAngleDeg", 90}}}}}},
+       "params.measure.coplanar_angle_deg"},
+      {{{"type", "JOB_TYPE_BIM_UPDATE"}, {"inputs", input}, {"params", {{"bimUpdate", {{"voxelSize", 0.01}}}}}},
+       "params.bim_update.design"},
+      {{{"type", "JOB_TYPE_MEASURE"}, {"inputs", input}}, "seeds"},
+      {{{"type", "JOB_TYPE_PREPROCESS"}, {"inputs", json::array()}}, "inputs"},
+  };
+  for (const auto& [body, field] : cases) {
+    auto reply = http.Post("/v1/jobs", body.dump(), "application/json");
+    ASSERT_TRUE(reply);
+    EXPECT_EQ(reply->status, 400) << body.dump() << " -> " << reply->body;
+    EXPECT_NE(reply->body.find(field), std::string::npos) << body.dump() << " -> " << reply->body;
+  }
+}
+
 // gRPC-web framing as a browser does it: flag byte, 4-byte big-endian length, message.
 std::string Frame(const google::protobuf::Message& message) {
   const std::string body = message.SerializeAsString();

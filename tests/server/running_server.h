@@ -36,7 +36,7 @@ class RunningServer {
 
   // Starts (or restarts) the server; false with a test failure if it does not come up.
   bool Start() {
-    std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--http-listen", "127.0.0.1:0", "--data-dir",
+    std::vector<std::string> args = {"--listen", listen_host_ + ":0", "--http-listen", "127.0.0.1:0", "--data-dir",
                                      data_dir_, "--log-level", "debug"};
     args.insert(args.end(), extra_args_.begin(), extra_args_.end());
     process_ = std::make_unique<DaemonProcess>(ASBUILTD_PATH, args, log_path_ + "." + std::to_string(starts_++));
@@ -44,12 +44,13 @@ class RunningServer {
       ADD_FAILURE() << process_->start_error();
       return false;
     }
-    grpc_port_ = ReadPort(R"(listening on 127\.0\.0\.1:(\d+))");
+    grpc_port_ = ReadPort(R"(listening on \S+:(\d+))");
     http_port_ = ReadPort(R"(http listening on 127\.0\.0\.1:(\d+))");
     if (grpc_port_ == 0 || http_port_ == 0) return false;
     grpc::ChannelArguments args_for_channel;
     args_for_channel.SetMaxReceiveMessageSize(8 << 20);
-    channel_ = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(grpc_port_), grpc::InsecureChannelCredentials(),
+    channel_ = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(grpc_port_),
+                                         credentials_ ? credentials_ : grpc::InsecureChannelCredentials(),
                                          args_for_channel);
     datasets = v1::DatasetService::NewStub(channel_);
     jobs = v1::JobService::NewStub(channel_);
@@ -74,6 +75,11 @@ class RunningServer {
     process_.reset();
     return code;
   }
+
+  // Before Start(): the gRPC address's host ("0.0.0.0" = beyond loopback) and
+  // the credentials the stubs use (TLS).
+  void set_listen_host(std::string host) { listen_host_ = std::move(host); }
+  void set_credentials(std::shared_ptr<grpc::ChannelCredentials> credentials) { credentials_ = std::move(credentials); }
 
   std::string Stderr() const { return process_ ? process_->Stderr() : ""; }
   int pid() const { return process_ ? static_cast<int>(process_->pid()) : -1; }
@@ -102,6 +108,8 @@ class RunningServer {
   std::string log_path_;
   std::vector<std::string> extra_args_;
   int starts_ = 0;
+  std::string listen_host_ = "127.0.0.1";
+  std::shared_ptr<grpc::ChannelCredentials> credentials_;
   std::unique_ptr<DaemonProcess> process_;
   int grpc_port_ = 0;
   int http_port_ = 0;
