@@ -36,30 +36,11 @@ class ApiEndToEnd : public ::testing::Test {
 TEST_F(ApiEndToEnd, NativeGrpcUploadSubmitWatchFetch) {
   const std::string bytes = WriteRoomPly(dir_.File("room.ply"), 50'000);
   v1::UploadStatus status;
-  {
-    auto context = CallContext();
-    auto writer = server_.datasets->UploadDataset(context.get(), &status);
-    v1::UploadDatasetRequest header;
-    header.mutable_header()->set_name("room.ply");
-    header.mutable_header()->set_kind(v1::DATASET_KIND_POINT_CLOUD);
-    header.mutable_header()->set_total_size(bytes.size());
-    header.mutable_header()->set_sha256(storage::Sha256Hex(bytes));
-    ASSERT_TRUE(writer->Write(header));
-    for (size_t at = 0; at < bytes.size(); at += 1 << 20) {
-      v1::UploadDatasetRequest chunk;
-      chunk.mutable_chunk()->set_offset(at);
-      chunk.mutable_chunk()->set_data(bytes.substr(at, 1 << 20));
-      ASSERT_TRUE(writer->Write(chunk));
-    }
-    writer->WritesDone();
-    const grpc::Status st = writer->Finish();
-    ASSERT_TRUE(st.ok()) << st.error_message();
-    // The upload id came first, in the initial metadata.
-    const auto& initial = context->GetServerInitialMetadata();
-    const auto id = initial.find("asbuilt-upload-id");
-    ASSERT_NE(id, initial.end());
-    EXPECT_EQ(std::string(id->second.data(), id->second.size()), status.upload_id());
-  }
+  std::string upload_id;
+  const grpc::Status uploaded = StreamUpload(*server_.datasets, bytes, "room.ply", &status, &upload_id);
+  ASSERT_TRUE(uploaded.ok()) << uploaded.error_message();
+  // The upload id came first, in the initial metadata.
+  EXPECT_EQ(upload_id, status.upload_id());
   ASSERT_TRUE(status.complete());
   EXPECT_EQ(status.dataset().metadata().point_cloud().point_count(), 5u * 100 * 100);
 
@@ -363,20 +344,7 @@ TEST_F(ApiEndToEnd, GrpcWebUnaryAndServerStreamingFramedByHand) {
   // Server streaming: WatchJob on a job, every event a data frame, then trailers.
   const std::string bytes = WriteRoomPly(dir_.File("room.ply"), 5'000);
   v1::UploadStatus status;
-  {
-    auto context = CallContext();
-    auto writer = server_.datasets->UploadDataset(context.get(), &status);
-    v1::UploadDatasetRequest header;
-    header.mutable_header()->set_name("room.ply");
-    header.mutable_header()->set_kind(v1::DATASET_KIND_POINT_CLOUD);
-    header.mutable_header()->set_total_size(bytes.size());
-    writer->Write(header);
-    v1::UploadDatasetRequest chunk;
-    chunk.mutable_chunk()->set_data(bytes);
-    writer->Write(chunk);
-    writer->WritesDone();
-    ASSERT_TRUE(writer->Finish().ok());
-  }
+  ASSERT_TRUE(StreamUpload(*server_.datasets, bytes, "room.ply", &status).ok());
   v1::SubmitJobRequest submit;
   submit.set_type(v1::JOB_TYPE_PREPROCESS);
   submit.add_inputs()->set_dataset_id(status.dataset().id());

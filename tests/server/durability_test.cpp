@@ -22,22 +22,7 @@ class Durability : public ::testing::Test {
 
   std::string UploadWhole(const std::string& bytes, const std::string& name) {
     v1::UploadStatus status;
-    auto context = CallContext();
-    auto writer = server_.datasets->UploadDataset(context.get(), &status);
-    v1::UploadDatasetRequest header;
-    header.mutable_header()->set_name(name);
-    header.mutable_header()->set_kind(v1::DATASET_KIND_POINT_CLOUD);
-    header.mutable_header()->set_total_size(bytes.size());
-    header.mutable_header()->set_sha256(storage::Sha256Hex(bytes));
-    writer->Write(header);
-    for (size_t at = 0; at < bytes.size(); at += 1 << 20) {
-      v1::UploadDatasetRequest chunk;
-      chunk.mutable_chunk()->set_offset(at);
-      chunk.mutable_chunk()->set_data(bytes.substr(at, 1 << 20));
-      if (!writer->Write(chunk)) break;
-    }
-    writer->WritesDone();
-    const grpc::Status st = writer->Finish();
+    const grpc::Status st = StreamUpload(*server_.datasets, bytes, name, &status);
     EXPECT_TRUE(st.ok()) << st.error_message();
     return status.dataset().id();
   }

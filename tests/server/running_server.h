@@ -21,6 +21,7 @@
 #include "asbuilt/v1/datasets.grpc.pb.h"
 #include "asbuilt/v1/health.grpc.pb.h"
 #include "asbuilt/v1/jobs.grpc.pb.h"
+#include "server/storage/sha256.h"
 #include "tests/server/daemon_process.h"
 #include "tests/server/room_cloud.h"
 
@@ -120,6 +121,36 @@ inline std::unique_ptr<grpc::ClientContext> CallContext(std::chrono::seconds dea
   auto context = std::make_unique<grpc::ClientContext>();
   context->set_deadline(std::chrono::system_clock::now() + deadline);
   return context;
+}
+
+// Uploads a point cloud over the client stream in 1 MiB chunks with its
+// SHA-256 declared; the status (with the dataset when complete) in `status`,
+// the upload id the server sent first in `upload_id` when given.
+inline grpc::Status StreamUpload(v1::DatasetService::Stub& datasets, const std::string& bytes, const std::string& name,
+                                 v1::UploadStatus* status, std::string* upload_id = nullptr) {
+  auto context = CallContext();
+  auto writer = datasets.UploadDataset(context.get(), status);
+  v1::UploadDatasetRequest header;
+  header.mutable_header()->set_name(name);
+  header.mutable_header()->set_kind(v1::DATASET_KIND_POINT_CLOUD);
+  header.mutable_header()->set_total_size(bytes.size());
+  header.mutable_header()->set_sha256(storage::Sha256Hex(bytes));
+  if (writer->Write(header)) {
+    for (size_t at = 0; at < bytes.size(); at += 1 << 20) {
+      v1::UploadDatasetRequest chunk;
+      chunk.mutable_chunk()->set_offset(at);
+      chunk.mutable_chunk()->set_data(bytes.substr(at, 1 << 20));
+      if (!writer->Write(chunk)) break;
+    }
+  }
+  writer->WritesDone();
+  grpc::Status st = writer->Finish();
+  if (upload_id != nullptr) {
+    const auto& initial = context->GetServerInitialMetadata();
+    const auto it = initial.find("asbuilt-upload-id");
+    if (it != initial.end()) upload_id->assign(it->second.data(), it->second.size());
+  }
+  return st;
 }
 
 // Polls GetJob until the job is final (or about a minute passes).
