@@ -13,6 +13,7 @@
 #include "asbuilt/v1/datasets.pb.h"
 #include "server/api/health_service.h"
 #include "server/api/version.h"
+#include "server/app/malformed_request_status.h"
 #include "server/app/rpc_metrics.h"
 #include "server/handlers/builtin_handlers.h"
 #include "server/inspect/dataset_inspector.h"
@@ -123,6 +124,8 @@ class ServiceStackImpl final : public ServiceStack {
     builder.RegisterService(artifacts_.get());
     builder.RegisterService(health_.get());
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+    // Status fix-up first, so the metrics count the code the client gets.
+    interceptors.push_back(NewMalformedRequestStatusFactory());
     interceptors.push_back(rpc_metrics_.NewInterceptorFactory());
     builder.experimental().SetInterceptorCreators(std::move(interceptors));
   }

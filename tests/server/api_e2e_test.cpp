@@ -365,6 +365,16 @@ TEST_F(ApiEndToEnd, GrpcWebUnaryAndServerStreamingFramedByHand) {
   ASSERT_TRUE(last.ParseFromString(watch_reply.messages.back()));
   EXPECT_EQ(last.state(), v1::JOB_STATE_SUCCEEDED) << last.error().reason();
   EXPECT_NE(watch_reply.trailers.find("grpc-status: 0"), std::string::npos) << watch_reply.trailers;
+
+  // A frame whose message is not a SubmitJobRequest: INVALID_ARGUMENT, in
+  // the trailers (or the trailers-only headers).
+  std::string garbage_frame = std::string("\0\0\0\0\x07", 5) + "\xff\xff\xff\xff\x0f\x12\x34";
+  auto garbage = http.Post("/asbuilt.v1.JobService/SubmitJob", headers, garbage_frame, "application/grpc-web+proto");
+  ASSERT_TRUE(garbage);
+  const std::string garbage_status = garbage->get_header_value("grpc-status").empty()
+                                         ? Unframe(garbage->body).trailers
+                                         : "grpc-status: " + garbage->get_header_value("grpc-status");
+  EXPECT_NE(garbage_status.find("grpc-status: 3"), std::string::npos) << garbage_status;
 }
 
 TEST_F(ApiEndToEnd, MalformedProtobufOverNativeGrpcIsRefusedAndTheServerKeepsServing) {
@@ -389,7 +399,8 @@ TEST_F(ApiEndToEnd, MalformedProtobufOverNativeGrpcIsRefusedAndTheServerKeepsSer
   std::unique_lock<std::mutex> lock(mutex);
   cv.wait(lock, [&] { return done; });
   EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_NE(status.error_message().find("/asbuilt.v1.JobService/SubmitJob"), std::string::npos) << status.error_message();
   v1::HealthCheckResponse health;
   auto health_context = CallContext();
   EXPECT_TRUE(server_.health->Check(health_context.get(), v1::HealthCheckRequest(), &health).ok());
