@@ -62,10 +62,11 @@ expect() {
 }
 json_field() { grep -o "\"$1\": *\"[^\"]*\"" | head -1 | sed 's/.*: *"\(.*\)"/\1/'; }
 
-# Inputs: a small georeferenced scene, and an 8 MB cloud for interrupted uploads.
+# Inputs: a georeferenced scene (~10 MB, also used for interrupted uploads),
+# and a ~100 MB one whose preprocessing runs long enough to be cancelled.
 "$synth" --scene precast --scanner uav --seed 3 --density 300 --origin 500000,4000000,100 --out "$work/yard.ply" >/dev/null
 "$synth" --scene precast --scanner uav --seed 4 --density 3000 --origin 500000,4000000,100 --out "$work/big.ply" >/dev/null
-[[ $(stat -c %s "$work/big.ply") -gt 4000000 ]] || fail "big.ply is only $(stat -c %s "$work/big.ply") bytes"
+[[ $(stat -c %s "$work/yard.ply") -gt 4000000 ]] || fail "yard.ply is only $(stat -c %s "$work/yard.ply") bytes"
 
 # --- usage and no server ------------------------------------------------------------------------
 expect 0 "$asbuilt" --help
@@ -191,11 +192,11 @@ expect 4 "$asbuilt" fetch "$slow" --out "$work/none"
 grep -q "only a succeeded job has artifacts" "$work/err.txt" || fail "fetch of a cancelled job: $(cat "$work/err.txt")"
 
 # --- an upload interrupted by killing the client resumes on the next run --------------------------
-big_sha="$(sha "$work/big.ply")"
-"$asbuilt" upload "$work/big.ply" --kind point_cloud --name big-resumed --max-rate-mbps 2 --chunk-kib 256 \
+yard_sha="$(sha "$work/yard.ply")"
+"$asbuilt" upload "$work/yard.ply" --kind point_cloud --name yard-resumed --max-rate-mbps 2 --chunk-kib 256 \
   >/dev/null 2>"$work/first.err" &
 client_pid=$!
-record="$XDG_CACHE_HOME/asbuilt/uploads/$big_sha.json"
+record="$XDG_CACHE_HOME/asbuilt/uploads/$yard_sha.json"
 for _ in $(seq 1 200); do [[ -f "$record" ]] && break; sleep 0.05; done
 [[ -f "$record" ]] || fail "no resume record while uploading"
 sleep 1.5
@@ -203,14 +204,14 @@ kill -9 "$client_pid"
 wait "$client_pid" 2>/dev/null || true
 client_pid=""
 grep -q '"upload_id": "up_' "$record" || fail "resume record lacks the upload id"
-expect 0 "$asbuilt" upload "$work/big.ply" --kind point_cloud --name big-resumed --json
+expect 0 "$asbuilt" upload "$work/yard.ply" --kind point_cloud --name yard-resumed --json
 grep -q "resuming upload up_.* at [1-9]" "$work/err.txt" || fail "did not resume: $(cat "$work/err.txt")"
-[[ "$(json_field sha256 <"$work/out.txt")" == "$big_sha" ]] || fail "resumed upload has another sha256"
+[[ "$(json_field sha256 <"$work/out.txt")" == "$yard_sha" ]] || fail "resumed upload has another sha256"
 [[ ! -f "$record" ]] || fail "the resume record outlived the upload"
 
 # --- an upload survives the server being killed (-9) and restarted -------------------------------
 port="${ASBUILT_SERVER##*:}"
-"$asbuilt" upload "$work/big.ply" --kind point_cloud --name big-server-killed --max-rate-mbps 2 --chunk-kib 256 \
+"$asbuilt" upload "$work/yard.ply" --kind point_cloud --name yard-server-killed --max-rate-mbps 2 --chunk-kib 256 \
   --json >"$work/killed.out" 2>"$work/killed.err" &
 client_pid=$!
 sleep 1.5
@@ -222,7 +223,7 @@ wait "$client_pid" || status=$?
 client_pid=""
 [[ $status == 0 ]] || fail "upload across a server restart exited $status: $(cat "$work/killed.err")"
 grep -q "retrying" "$work/killed.err" || fail "the client did not retry: $(cat "$work/killed.err")"
-[[ "$(json_field sha256 <"$work/killed.out")" == "$big_sha" ]] || fail "upload across a restart has another sha256"
+[[ "$(json_field sha256 <"$work/killed.out")" == "$yard_sha" ]] || fail "upload across a restart has another sha256"
 # What was finished before the kill is intact.
 expect 0 "$asbuilt" fetch "$job" --out "$work/after-restart"
 for f in "$work"/fetched/*; do
