@@ -61,11 +61,12 @@ std::string FormatTransferLine(std::string_view label, uint64_t done, uint64_t t
                                  std::floor(std::clamp(fraction, 0.0, 1.0) * 100.0), FormatBytes(done),
                                  FormatBytes(total));
   const uint64_t moved = done > baseline ? done - baseline : 0;
+  const bool complete = done >= total;
   if (elapsed_seconds >= kMinSecondsForRate && moved > 0) {
     const double rate = static_cast<double>(moved) / elapsed_seconds;  // bytes per second
-    const double remaining = total > done ? static_cast<double>(total - done) / rate : 0.0;
-    line += fmt::format("  {:.2f} MB/s  ETA {}", rate / 1e6, FormatDuration(remaining));
-  } else {
+    line += fmt::format("  {:.2f} MB/s", rate / 1e6);
+    if (!complete) line += fmt::format("  ETA {}", FormatDuration(static_cast<double>(total - done) / rate));
+  } else if (!complete) {
     line += "  ETA --:--";
   }
   return line;

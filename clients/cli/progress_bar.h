@@ -21,7 +21,8 @@ std::string FormatBar(double fraction, int width);
 // "upload [#####---------]  45%  12.3 MB / 27.0 MB  8.10 MB/s  ETA 0:02".
 // `done` counts all bytes of the file; `baseline` the ones already there when
 // this run started (a resumed upload), which count toward the percentage but
-// not toward the rate. The rate and ETA are omitted until some time passed.
+// not toward the rate. The rate and ETA are omitted until some time passed,
+// the ETA also once the transfer is complete.
 std::string FormatTransferLine(std::string_view label, uint64_t done, uint64_t total, uint64_t baseline,
                                double elapsed_seconds);
 

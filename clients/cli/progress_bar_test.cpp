@@ -65,9 +65,12 @@ TEST(ProgressBar, ResumedBytesCountTowardPercentButNotTowardRate) {
 TEST(ProgressBar, NoRateBeforeAnyTimeOrBytesAndEmptyTotalsAreDone) {
   EXPECT_THAT(FormatTransferLine("hash", 0, 100, 0, 0.0), AllOf(HasSubstr("ETA --:--"), Not(HasSubstr("MB/s"))));
   EXPECT_THAT(FormatTransferLine("hash", 50, 100, 50, 10.0), Not(HasSubstr("MB/s")));  // nothing moved this run
-  EXPECT_THAT(FormatTransferLine("download", 0, 0, 0, 1.0), HasSubstr("100%"));
+  EXPECT_THAT(FormatTransferLine("download", 0, 0, 0, 1.0), AllOf(HasSubstr("100%"), Not(HasSubstr("ETA"))));
+  // Complete: the rate stays, the ETA goes.
+  EXPECT_EQ(FormatTransferLine("upload", 10'000'000, 10'000'000, 0, 2.0),
+            "upload [########################] 100%  10.0 MB / 10.0 MB  5.00 MB/s");
   // More bytes than announced (a server bug) clamps, never overflows.
-  EXPECT_THAT(FormatTransferLine("download", 300, 100, 0, 1.0), AllOf(HasSubstr("100%"), HasSubstr("ETA 0:00")));
+  EXPECT_THAT(FormatTransferLine("download", 300, 100, 0, 1.0), AllOf(HasSubstr("100%"), Not(HasSubstr("ETA"))));
 }
 
 TEST(ProgressBar, JobLine) {
