@@ -40,7 +40,8 @@ grpc::Status RequireSucceeded(ClientConnection& connection, const std::string& j
   v1::Job job;
   if (grpc::Status status = connection.jobs().GetJob(&context, request, &job); !status.ok()) return status;
   if (job.state() == v1::JOB_STATE_SUCCEEDED) return grpc::Status::OK;
-  std::string why = fmt::format("job {} is {}", job_id, JobStateName(job.state()));
+  const bool finished = job.state() == v1::JOB_STATE_FAILED || job.state() == v1::JOB_STATE_CANCELLED;
+  std::string why = fmt::format("job {} {}{}", job_id, finished ? "" : "is ", JobStateName(job.state()));
   if (job.state() == v1::JOB_STATE_FAILED) why += fmt::format(" ({})", FormatJobError(job.error()));
   return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                       fmt::format("{}: only a succeeded job has artifacts (asbuilt watch {} waits for it)", why, job_id));

@@ -35,7 +35,13 @@ std::vector<std::string> JobStateNames() {
 
 grpc::Status BuildListRequest(const ListFlags& flags, v1::ListJobsRequest* request) {
   if (!flags.state.empty()) {
-    request->set_state(static_cast<v1::JobState>(FindEnumValue(*v1::JobState_descriptor(), flags.state)->number()));
+    const auto* state = FindEnumValue(*v1::JobState_descriptor(), flags.state);
+    if (!state || state->number() == v1::JOB_STATE_UNSPECIFIED) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          fmt::format("unknown job state '{}'; valid states: {}", flags.state,
+                                      EnumNameList(*v1::JobState_descriptor(), /*skip_unspecified=*/true)));
+    }
+    request->set_state(static_cast<v1::JobState>(state->number()));
   }
   if (!flags.type.empty()) {
     v1::JobType type;
