@@ -135,8 +135,8 @@ Result<LocalSurface> FitLocalSurface(const KdTree& tree, const Eigen::Vector3d& 
     if (i == 0) surface.nearest_points = fit.points;
     const bool fair = fit.valid && fit.rms <= fair_rms;
     const bool capped = fit.points == static_cast<size_t>(options.max_points);
-    // Beyond ~0.6 of the radius of curvature a parabola no longer follows a
-    // circle (k1 biased > 10 %): keep the smaller scale if there is one.
+    // Beyond ~0.9 of the radius of curvature a parabola no longer follows a
+    // circle (k1 biased ~ 20 %): keep the smaller scale if there is one.
     const bool too_wide = fit.radius * std::abs(fit.k1) > options.max_bend;
     surface.fits.push_back(fit);
     if (!fair) break;  // larger radii only add edges and neighbours

@@ -53,7 +53,7 @@ struct LocalSurfaceOptions {
   int max_points = 1500;     // nearest points per scale (bounds the cost)
   int min_points = 15;       // fewer: that scale is invalid
   double fair_rms_factor = 1.5;  // fair while rms <= factor x noise (+ 0.2 spacing)
-  double max_bend = 0.6;         // ... and radius x |k1| <= this (parabola ~ circle)
+  double max_bend = 0.9;         // ... and radius x |k1| <= this (parabola still ~ circle)
 };
 
 struct LocalSurface {

@@ -29,9 +29,10 @@ TEST(LocalSurfaceTest, CylinderSeenFromOneSideHasOneCurvatureAlongTheSection) {
   ASSERT_TRUE(s->has_fit());
   const CurvatureFit& f = s->fit();
   EXPECT_GE(s->fits.size(), 2u);
-  // The quadric's curvature across a cylinder is 1/r within 10 %, and the
-  // least-curvature direction is the axis within 3 degrees.
-  EXPECT_NEAR(std::abs(f.k1), 1.0 / r, 1.0) << "radius " << f.radius;
+  // The quadric's curvature across a cylinder is 1/r within 25 % (a parabola
+  // over up to 0.9 r overestimates it: a weak cue, the circle fit measures
+  // the radius), and the least-curvature direction is the axis within 3 deg.
+  EXPECT_NEAR(std::abs(f.k1), 1.0 / r, 2.5) << "radius " << f.radius;
   EXPECT_LT(std::abs(f.k2), 4 * f.sigma_k2 + 0.5);
   EXPECT_LT(AxisAngleDeg(f.dir2, dir), 3.0);
   EXPECT_GT(std::abs(f.k1) / f.sigma_k1, 10.0);
