@@ -1,0 +1,117 @@
+#include "core/fitting/pipe_trimming.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace asbuilt {
+
+namespace {
+
+struct Projected {
+  double t;
+  uint32_t index;
+};
+
+Status Validate(const PointCloud& cloud, std::span<const uint32_t> inliers, const Cylinder& c,
+                const TrimOptions& o) {
+  auto bad = [](const std::string& field, const std::string& why) {
+    return Status(MakeError(ErrorCode::kInvalidArgument, field + ": " + why));
+  };
+  if (!std::isfinite(o.gap_threshold_m) || o.gap_threshold_m <= 0.0 || o.gap_threshold_m > 100.0) {
+    return bad("gap_threshold", "must be in (0, 100] m");
+  }
+  if (!std::isfinite(o.min_segment_length_m) || o.min_segment_length_m < 0.0 || o.min_segment_length_m > 100.0) {
+    return bad("min_segment_length", "must be in [0, 100] m");
+  }
+  if (!std::isfinite(o.slice_length_m) || o.slice_length_m < 0.0 || o.slice_length_m > o.gap_threshold_m) {
+    return bad("slice_length_m", "must be in [0, gap_threshold]");
+  }
+  if (!c.point.allFinite() || !c.direction.allFinite() || !(c.direction.norm() > 1e-12)) {
+    return bad("cylinder", "axis point/direction not finite or zero");
+  }
+  if (inliers.empty()) return MakeError(ErrorCode::kInvalidData, "trimming: no inliers");
+  for (uint32_t i : inliers) {
+    if (i >= cloud.size()) {
+      return MakeError(ErrorCode::kInvalidData, "trimming: point index " + std::to_string(i) + " outside the cloud");
+    }
+    if (!cloud.positions()[i].allFinite()) {
+      return MakeError(ErrorCode::kInvalidData, "trimming: point " + std::to_string(i) + " is not finite");
+    }
+  }
+  return Status::Ok();
+}
+
+std::vector<Projected> ProjectSorted(const PointCloud& cloud, std::span<const uint32_t> inliers, const Cylinder& c) {
+  std::vector<Projected> out;
+  out.reserve(inliers.size());
+  for (uint32_t i : inliers) out.push_back({AxisParameter(c, cloud.positions()[i].cast<double>()), i});
+  std::sort(out.begin(), out.end(), [](const Projected& a, const Projected& b) {
+    return a.t != b.t ? a.t < b.t : a.index < b.index;
+  });
+  return out;
+}
+
+// First point of each slice: slice k holds points [begin[k], begin[k + 1]).
+std::vector<size_t> SliceBegins(const std::vector<Projected>& pts, double slice) {
+  const double t0 = pts.front().t;
+  const size_t slices = static_cast<size_t>((pts.back().t - t0) / slice) + 1;
+  std::vector<size_t> begin(slices + 1, pts.size());
+  size_t p = 0;
+  for (size_t k = 0; k < slices; ++k) {
+    while (p < pts.size() && pts[p].t < t0 + static_cast<double>(k) * slice) ++p;
+    begin[k] = p;
+  }
+  return begin;
+}
+
+uint32_t AutoMinCount(const std::vector<size_t>& begin) {
+  std::vector<size_t> counts;
+  for (size_t k = 0; k + 1 < begin.size(); ++k) {
+    if (begin[k + 1] > begin[k]) counts.push_back(begin[k + 1] - begin[k]);
+  }
+  std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+  return std::max<uint32_t>(3, static_cast<uint32_t>(counts[counts.size() / 2] / 10));
+}
+
+}  // namespace
+
+Result<std::vector<TrimmedSegment>> TrimCylinder(const PointCloud& cloud, std::span<const uint32_t> inliers,
+                                                 const Cylinder& cylinder, const TrimOptions& options) {
+  if (Status s = Validate(cloud, inliers, cylinder, options); !s) return s.error();
+  Cylinder axis = cylinder;
+  axis.direction.normalize();
+  const double slice = options.slice_length_m > 0.0 ? options.slice_length_m
+                                                     : std::min(0.02, options.gap_threshold_m / 4.0);
+  const std::vector<Projected> pts = ProjectSorted(cloud, inliers, axis);
+  const std::vector<size_t> begin = SliceBegins(pts, slice);
+  const uint32_t min_count = options.min_points_per_slice > 0 ? options.min_points_per_slice : AutoMinCount(begin);
+
+  // Runs of occupied slices, joined while the gap between the last point of
+  // one and the first point of the next is at most the threshold.
+  struct Range { double start, end; };
+  std::vector<Range> ranges;
+  for (size_t k = 0; k + 1 < begin.size(); ++k) {
+    if (begin[k + 1] - begin[k] < min_count) continue;
+    const double first = pts[begin[k]].t, last = pts[begin[k + 1] - 1].t;
+    if (!ranges.empty() && first - ranges.back().end <= options.gap_threshold_m) {
+      ranges.back().end = last;
+    } else {
+      ranges.push_back({first, last});
+    }
+  }
+
+  std::vector<TrimmedSegment> segments;
+  for (const Range& r : ranges) {
+    if (r.end - r.start < options.min_segment_length_m) continue;
+    TrimmedSegment seg;
+    seg.segment = {axis, r.start, r.end};
+    auto lo = std::lower_bound(pts.begin(), pts.end(), r.start, [](const Projected& p, double t) { return p.t < t; });
+    for (auto it = lo; it != pts.end() && it->t <= r.end; ++it) seg.inliers.push_back(it->index);
+    std::sort(seg.inliers.begin(), seg.inliers.end());
+    segments.push_back(std::move(seg));
+  }
+  return segments;
+}
+
+}  // namespace asbuilt
