@@ -1,0 +1,234 @@
+#include "core/fitting/multi_pick_pipe.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "core/fitting/pipe_trimming.h"
+
+namespace asbuilt {
+
+namespace {
+
+constexpr int kGrowRounds = 3;
+
+std::string Fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+Status Validate(const PointCloud& cloud, std::span<const PickSection> picks, std::span<const uint32_t> region,
+                const MultiPickOptions& o) {
+  auto bad = [](const std::string& field, const std::string& why) {
+    return Status(MakeError(ErrorCode::kInvalidArgument, field + ": " + why));
+  };
+  if (picks.empty()) return bad("picks", "no picks");
+  for (size_t k = 0; k < picks.size(); ++k) {
+    const Cylinder& s = picks[k].section;
+    const std::string name = "picks[" + std::to_string(k) + "]";
+    if (!s.point.allFinite() || !s.direction.allFinite() || !(s.direction.norm() > 1e-12)) {
+      return bad(name, "section centre/direction not finite or zero");
+    }
+    if (!std::isfinite(s.radius) || s.radius <= 0.0) return bad(name, "section radius must be positive");
+    for (uint32_t i : picks[k].band) {
+      if (i >= cloud.size()) {
+        return MakeError(ErrorCode::kInvalidData, name + ": band index " + std::to_string(i) + " outside the cloud");
+      }
+    }
+  }
+  for (uint32_t i : region) {
+    if (i >= cloud.size()) {
+      return MakeError(ErrorCode::kInvalidData, "region: index " + std::to_string(i) + " outside the cloud");
+    }
+  }
+  for (double v : {o.axis_tolerance_m, o.radius_tolerance_m, o.grow_distance_m}) {
+    if (!std::isfinite(v) || v < 0.0 || v > 10.0) {
+      return bad("axis_tolerance_m/radius_tolerance_m/grow_distance_m", "must be in [0, 10] m");
+    }
+  }
+  if (!std::isfinite(o.max_angle_deg) || o.max_angle_deg <= 0.0 || o.max_angle_deg > 90.0) {
+    return bad("max_angle_deg", "must be in (0, 90]");
+  }
+  if (!std::isfinite(o.gap_threshold_m) || o.gap_threshold_m <= 0.0 || o.gap_threshold_m > 100.0) {
+    return bad("gap_threshold", "must be in (0, 100] m");
+  }
+  return Status::Ok();
+}
+
+Eigen::Vector3d EigenVector(const Eigen::Matrix3d& m, int which) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvectors().col(which).normalized();
+}
+
+// The axis all bands' normals are perpendicular to (Σ n nᵀ, smallest
+// eigenvector); without normals the principal direction of the picks' axes.
+Eigen::Vector3d GaussMapAxis(const PointCloud& cloud, std::span<const PickSection> picks) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  size_t used = 0;
+  if (cloud.has_normals()) {
+    for (const auto& pick : picks) {
+      for (uint32_t i : pick.band) {
+        const Eigen::Vector3d n = cloud.normals()[i].cast<double>();
+        const double len = n.norm();
+        if (!(len > 0.0) || !n.allFinite()) continue;
+        m += (n / len) * (n / len).transpose();
+        ++used;
+      }
+    }
+  }
+  if (used >= 6) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+    // A band whose normals span only one direction (a plane) leaves the axis undetermined.
+    if (eig.eigenvalues()(1) > 1e-3 * eig.eigenvalues()(2)) return eig.eigenvectors().col(0).normalized();
+  }
+  m.setZero();
+  for (const auto& pick : picks) {
+    const Eigen::Vector3d d = pick.section.direction.normalized();
+    m += d * d.transpose();
+  }
+  return EigenVector(m, 2);
+}
+
+// The common axis and radius, or the reason the picks are not one pipe.
+FitVerdict CommonCylinder(const PointCloud& cloud, std::span<const PickSection> picks, const MultiPickOptions& o,
+                          Cylinder& common) {
+  const Eigen::Vector3d gauss = GaussMapAxis(cloud, picks);
+  for (size_t k = 0; k < picks.size(); ++k) {
+    const double angle = AxisAngleDeg(picks[k].section.direction, gauss);
+    if (angle > o.max_angle_deg) {
+      return FitVerdict::Refused("picks disagree on the axis direction (pick " + std::to_string(k) + " is " +
+                                 Fixed(angle, 1) + " deg off)");
+    }
+  }
+  std::vector<double> radii;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& pick : picks) {
+    radii.push_back(pick.section.radius);
+    centroid += pick.section.point;
+  }
+  centroid /= static_cast<double>(picks.size());
+  std::sort(radii.begin(), radii.end());
+  const double radius = radii.size() % 2 ? radii[radii.size() / 2]
+                                         : 0.5 * (radii[radii.size() / 2 - 1] + radii[radii.size() / 2]);
+
+  // Through the centres when they are spread along the pipe (their line is
+  // then better than any band's normals), else along the Gauss-map axis.
+  Eigen::Vector3d direction = gauss;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& pick : picks) scatter += (pick.section.point - centroid) * (pick.section.point - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const double spread = std::sqrt(std::max(eig.eigenvalues()(2), 0.0) / static_cast<double>(picks.size()));
+  if (picks.size() >= 2 && spread >= 5.0 * radius) {
+    const Eigen::Vector3d line = eig.eigenvectors().col(2).normalized();
+    const double angle = AxisAngleDeg(line, gauss);
+    if (angle > o.max_angle_deg) {
+      return FitVerdict::Refused("picks are not on one straight pipe (their centres' line is " + Fixed(angle, 1) +
+                                 " deg off the axis)");
+    }
+    direction = line;
+  }
+  common = {centroid, direction.dot(gauss) < 0 ? Eigen::Vector3d(-direction) : direction, radius};
+
+  const double axis_tol = o.axis_tolerance_m > 0.0 ? o.axis_tolerance_m : std::max(0.5 * radius, 0.02);
+  for (size_t k = 0; k < picks.size(); ++k) {
+    const double off = DistanceToAxis(common, picks[k].section.point);
+    if (off > axis_tol) {
+      return FitVerdict::Refused("picks on different pipes (pick " + std::to_string(k) + "'s section centre is " +
+                                 Fixed(off, 3) + " m from the common axis)");
+    }
+  }
+  const double radius_tol = o.radius_tolerance_m > 0.0 ? o.radius_tolerance_m : std::max(0.15 * radius, 0.005);
+  if (radii.back() - radius > radius_tol || radius - radii.front() > radius_tol) {
+    return FitVerdict::Refused("picks on different pipes (radii " + Fixed(radii.front() * 1e3, 1) + " and " +
+                               Fixed(radii.back() * 1e3, 1) + " mm)");
+  }
+  return FitVerdict::Pipe();
+}
+
+// Region points near the cylinder whose axial projections connect (no gap
+// over the threshold) to one of the picks' section centres.
+std::vector<uint32_t> Grow(const PointCloud& cloud, std::span<const uint32_t> region, std::span<const PickSection> picks,
+                           const Cylinder& c, double gate, double gap) {
+  const std::vector<uint32_t> near = SelectCylinderInliers(cloud, region, c, gate);
+  if (near.empty()) return {};
+  TrimOptions trim;
+  trim.gap_threshold_m = gap;
+  trim.min_segment_length_m = 0.0;
+  auto segments = TrimCylinder(cloud, near, c, trim);
+  if (!segments.ok()) return {};
+  std::vector<uint32_t> grown;
+  for (const auto& seg : *segments) {
+    bool touched = false;
+    for (const auto& pick : picks) {
+      const double t = AxisParameter(c, pick.section.point);
+      touched = touched || (t >= seg.segment.start - gap && t <= seg.segment.end + gap);
+    }
+    if (touched) grown.insert(grown.end(), seg.inliers.begin(), seg.inliers.end());
+  }
+  std::sort(grown.begin(), grown.end());
+  return grown;
+}
+
+// Robust noise of the bands around the common cylinder, and the radius
+// corrected by their median residual (a section radius may be biased).
+double BandNoise(const PointCloud& cloud, std::span<const PickSection> picks, Cylinder& c) {
+  std::vector<double> res;
+  const double window = std::max(0.25 * c.radius, 0.01);
+  for (const auto& pick : picks) {
+    for (uint32_t i : pick.band) {
+      const double r = SignedSurfaceDistance(c, cloud.positions()[i].cast<double>());
+      if (std::isfinite(r) && std::abs(r) <= window) res.push_back(r);
+    }
+  }
+  if (res.size() < 6) return 0.0;
+  auto mid = res.begin() + static_cast<std::ptrdiff_t>(res.size() / 2);
+  std::nth_element(res.begin(), mid, res.end());
+  const double median = *mid;
+  c.radius = std::max(c.radius + median, 1e-4);
+  for (double& r : res) r = std::abs(r - median);
+  std::nth_element(res.begin(), mid, res.end());
+  return 1.4826 * *mid;
+}
+
+}  // namespace
+
+Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const PickSection> picks,
+                                       std::span<const uint32_t> region, const MultiPickOptions& options) {
+  if (Status s = Validate(cloud, picks, region, options); !s) return s.error();
+  MultiPickPipe out;
+  out.verdict = CommonCylinder(cloud, picks, options, out.initial);
+  if (!out.verdict.confident) return out;
+
+  std::vector<uint32_t> whole;
+  if (region.empty()) {
+    whole.resize(cloud.size());
+    std::iota(whole.begin(), whole.end(), 0u);
+    region = whole;
+  }
+  Cylinder c = out.initial;
+  const double noise = BandNoise(cloud, picks, c);
+  double gate = options.grow_distance_m > 0.0 ? options.grow_distance_m : std::max(3.0 * noise, 0.005);
+  for (int round = 0; round < kGrowRounds; ++round) {
+    out.grown = Grow(cloud, region, picks, c, gate, options.gap_threshold_m);
+    if (out.grown.size() < options.refine.min_inliers) {
+      out.verdict = FitVerdict::Refused("too few points on the cylinder (" + std::to_string(out.grown.size()) + ")");
+      return out;
+    }
+    auto fit = RefineCylinder(cloud, out.grown, c, options.refine);
+    if (!fit.ok()) {
+      if (fit.error().code != ErrorCode::kDegenerate) return fit.error();
+      out.verdict = FitVerdict::Refused(fit.error().message);
+      return out;
+    }
+    out.fit = std::move(fit).value();
+    c = out.fit.cylinder;
+    if (options.grow_distance_m <= 0.0) gate = std::max(3.0 * out.fit.noise_sigma_m, 0.005);
+  }
+  out.verdict = FitVerdict::Pipe();
+  return out;
+}
+
+}  // namespace asbuilt

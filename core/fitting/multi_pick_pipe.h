@@ -1,0 +1,68 @@
+// Several picks on one pipe give one pipe (step 5 of issue 4).
+//
+// Each pick brings its section (a circle: centre, axis direction from the
+// Gauss map, radius) and the indices of its neighbour band. The common
+// axis runs through the section centres (their principal line when they
+// are spread along the pipe, else through their centroid along the
+// Gauss-map direction of all bands' normals, Σ n nᵀ's smallest
+// eigenvector), the common radius is the median of the section radii.
+// Picks that cannot be one straight pipe give a verdict that names the
+// problem instead of a cylinder:
+//   "refused: picks disagree on the axis direction (pick 2 is 31.0 deg off)"
+//   "refused: picks on different pipes (pick 1's section centre is 0.210 m from the common axis)"
+//   "refused: picks on different pipes (radii 57.1 and 84.2 mm)"
+// Then the pipe is grown along the axis (region points within a gate of
+// the cylinder whose axial projections connect to the picks' bands without
+// a gap longer than gap_threshold_m) and refined over those inliers with
+// RefineCylinder; grow and refine run twice, so the second growth uses the
+// refined cylinder.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/cloud/point_cloud.h"
+#include "core/common/error.h"
+#include "core/fitting/cylinder.h"
+#include "core/fitting/cylinder_refine.h"
+#include "core/fitting/fit_verdict.h"
+
+namespace asbuilt {
+
+struct PickSection {
+  Cylinder section;            // point = section centre, direction = the pick's axis, radius
+  std::vector<uint32_t> band;  // cloud indices of the pick's neighbour band
+};
+
+struct MultiPickOptions {
+  // Largest distance of a section centre from the common axis; 0 = max(0.5 r, 2 cm).
+  double axis_tolerance_m = 0.0;
+  // Largest |section radius - common radius|; 0 = max(0.15 r, 5 mm).
+  double radius_tolerance_m = 0.0;
+  // Largest angle between a pick's axis (or the centres' line) and the Gauss-map axis.
+  double max_angle_deg = 5.0;
+  // Growth gate around the surface; 0 = max(3 x the bands' noise, 5 mm).
+  double grow_distance_m = 0.0;
+  // Inliers further apart along the axis than this are not connected.
+  double gap_threshold_m = 0.3;
+  CylinderRefineOptions refine;
+};
+
+struct MultiPickPipe {
+  FitVerdict verdict;        // confident, or why not
+  Cylinder initial;          // common axis and radius before refinement (set once the picks agree)
+  CylinderFit fit;           // the refined pipe; valid only when verdict.confident
+  std::vector<uint32_t> grown;  // candidates the last refinement ran over
+};
+
+// `region`: the candidate points (e.g. the region-growing segment the picks
+// lie in); empty = the whole cloud.
+// Errors: kInvalidArgument naming the field (no picks, a non-finite or zero
+// section, absurd options), kInvalidData (a band index outside the cloud).
+// Geometric failures (picks inconsistent, too few inliers, degenerate fit)
+// are a verdict, not an error.
+Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const PickSection> picks,
+                                       std::span<const uint32_t> region, const MultiPickOptions& options = {});
+
+}  // namespace asbuilt
