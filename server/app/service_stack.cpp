@@ -13,6 +13,7 @@
 #include "asbuilt/v1/datasets.pb.h"
 #include "server/api/health_service.h"
 #include "server/api/version.h"
+#include "server/app/blob_collector.h"
 #include "server/app/malformed_request_status.h"
 #include "server/app/rpc_metrics.h"
 #include "server/handlers/builtin_handlers.h"
@@ -30,6 +31,7 @@ namespace asbuilt::app {
 namespace {
 
 constexpr auto kSweepInterval = std::chrono::minutes(1);
+constexpr auto kCollectInterval = std::chrono::hours(1);
 
 int64_t NowMicros() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -151,6 +153,11 @@ class ServiceStackImpl final : public ServiceStack {
       lock.unlock();
       auto expired = uploads_->ExpireIdle(NowMicros());
       if (!expired.ok()) spdlog::warn("upload expiry: {}", expired.error().ToString());
+      if (std::chrono::steady_clock::now() >= next_collection_) {
+        auto collected = CollectUnreferencedBlobs(*store_, blobs_);
+        if (!collected.ok()) spdlog::warn("blob collection: {}", collected.error().ToString());
+        next_collection_ = std::chrono::steady_clock::now() + kCollectInterval;
+      }
       lock.lock();
     }
   }
@@ -172,6 +179,7 @@ class ServiceStackImpl final : public ServiceStack {
   std::unique_ptr<api::HealthService> health_;
   RpcMetrics rpc_metrics_;
   std::thread sweeper_;
+  std::chrono::steady_clock::time_point next_collection_ = std::chrono::steady_clock::now() + kSweepInterval;
   std::mutex sweep_mutex_;
   std::condition_variable sweep_cv_;
   bool stopping_ = false;
