@@ -122,6 +122,16 @@ struct JobCount {
   int64_t count = 0;
 };
 
+// Data derived from a dataset that later jobs reuse (fit_pipes' preparation:
+// normals, regions), keyed by what it was computed from and how.
+struct DerivedBlobRecord {
+  std::string key;     // 1..256 bytes of [A-Za-z0-9._:-], e.g. "prepare:v1:<dataset sha256>:<params hash>"
+  std::string sha256;  // the blob holding it
+  uint64_t size = 0;
+  int64_t created_at_us = 0;
+  int64_t last_used_at_us = 0;
+};
+
 template <typename T>
 struct ListPage {
   std::vector<T> items;
@@ -226,7 +236,16 @@ class MetadataStore {
   virtual Status ChargeQuota(std::string_view token_id, uint64_t bytes) = 0;
   virtual Status ReleaseQuota(std::string_view token_id, uint64_t bytes) = 0;
 
-  // Every blob a dataset or artifact refers to (garbage collection keeps these).
+  // Derived data cache. Put replaces an entry of the same key; the blob must
+  // be stored (kFailedPrecondition). Get marks the entry used (nullopt when
+  // absent). Prune drops the least recently used entries until the rest
+  // total at most max_bytes; returns how many went.
+  virtual Status PutDerivedBlob(const DerivedBlobRecord& record) = 0;
+  virtual Result<std::optional<DerivedBlobRecord>> GetDerivedBlob(std::string_view key) = 0;
+  virtual Result<int> PruneDerivedBlobs(uint64_t max_bytes) = 0;
+
+  // Every blob a dataset, an artifact or a derived entry refers to (garbage
+  // collection keeps these).
   virtual Result<std::vector<std::string>> ListReferencedBlobs() = 0;
 };
 

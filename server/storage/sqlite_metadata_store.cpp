@@ -494,7 +494,8 @@ Status SqliteMetadataStore::ReleaseQuota(std::string_view token_id, uint64_t byt
 Result<std::vector<std::string>> SqliteMetadataStore::ListReferencedBlobs() {
   std::vector<std::string> blobs;
   auto st = ReadTx([&](SqliteConnection& c) -> Status {
-    auto q = c.Query("SELECT sha256 FROM dataset_files UNION SELECT sha256 FROM artifacts ORDER BY 1");
+    auto q = c.Query("SELECT sha256 FROM dataset_files UNION SELECT sha256 FROM artifacts UNION SELECT sha256 FROM derived_blobs "
+        "ORDER BY 1");
     if (!q.ok()) return q.error();
     while (true) {
       auto row = q->Step();

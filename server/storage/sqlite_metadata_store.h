@@ -52,6 +52,9 @@ class SqliteMetadataStore final : public MetadataStore {
   Result<JobRecord> GetJob(std::string_view id) override;
   Result<ListPage<JobRecord>> ListJobs(const JobFilter& filter, const PageRequest& page) override;
   Result<std::vector<JobCount>> CountJobs() override;
+  Status PutDerivedBlob(const DerivedBlobRecord& record) override;
+  Result<std::optional<DerivedBlobRecord>> GetDerivedBlob(std::string_view key) override;
+  Result<int> PruneDerivedBlobs(uint64_t max_bytes) override;
   Result<int> DeleteJobOutputs(std::string_view job_id) override;
   Result<bool> UpdateJobProgress(std::string_view id, std::string_view stage, double fraction) override;
   Result<JobRecord> TransitionJob(std::string_view id, JobState to, std::optional<Error> error = {}) override;

@@ -7,7 +7,7 @@ namespace asbuilt::storage {
 namespace {
 
 // Append only: a released migration is never edited, a change is a new one.
-constexpr std::array<const char*, 2> kMigrations = {
+constexpr std::array<const char*, 3> kMigrations = {
     // 1: the first schema.
     R"sql(
 CREATE TABLE datasets (
@@ -112,6 +112,17 @@ CREATE TABLE api_tokens (
 ALTER TABLE datasets ADD COLUMN source_job_id TEXT NOT NULL DEFAULT '';
 ALTER TABLE datasets ADD COLUMN source_artifact TEXT NOT NULL DEFAULT '';
 CREATE INDEX datasets_by_source_job ON datasets(source_job_id) WHERE source_job_id != '';
+)sql",
+    // 3: the derived data cache (fit_pipes' per-dataset preparation).
+    R"sql(
+CREATE TABLE derived_blobs (
+  key TEXT PRIMARY KEY,
+  sha256 TEXT NOT NULL,
+  size INTEGER NOT NULL,
+  created_at INTEGER NOT NULL,
+  last_used_at INTEGER NOT NULL
+);
+CREATE INDEX derived_blobs_by_use ON derived_blobs(last_used_at);
 )sql",
 };
 
