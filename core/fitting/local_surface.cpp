@@ -129,6 +129,16 @@ Result<LocalSurface> FitLocalSurface(const KdTree& tree, const Eigen::Vector3d& 
   const double noise = std::max(scale.noise, 0.05 * scale.spacing);
   const double fair_rms = options.fair_rms_factor * noise + 0.2 * scale.spacing;
   double radius = std::min(base, options.max_radius);
+  // Thin pipes: when the base patch already wraps further than a parabola
+  // follows, shrink it while it keeps enough points (an edge stays bent at
+  // every radius, so this does not turn an edge into a pipe).
+  for (int shrink = 0; shrink < 2 && options.base_radius == 0.0; ++shrink) {
+    const CurvatureFit probe = FitCurvatureAt(tree, pick, radius, noise, options.max_points, options.min_points);
+    if (!probe.valid || probe.radius * std::abs(probe.k1) <= options.shrink_bend ||
+        probe.points < static_cast<size_t>(3 * options.min_points))
+      break;
+    radius /= 1.5;
+  }
   for (int i = 0; i < options.scales; ++i, radius *= 1.5) {
     if (radius > options.max_radius * (1 + 1e-9)) break;
     CurvatureFit fit = FitCurvatureAt(tree, pick, radius, noise, options.max_points, options.min_points);

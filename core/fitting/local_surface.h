@@ -54,6 +54,7 @@ struct LocalSurfaceOptions {
   int min_points = 15;       // fewer: that scale is invalid
   double fair_rms_factor = 1.5;  // fair while rms <= factor x noise (+ 0.2 spacing)
   double max_bend = 0.9;         // ... and radius x |k1| <= this (parabola still ~ circle)
+  double shrink_bend = 1.3;      // base radius x |k1| above this: retry smaller (thin pipes)
 };
 
 struct LocalSurface {

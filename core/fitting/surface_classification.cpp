@@ -36,7 +36,9 @@ SurfaceClassification ClassifySurface(const LocalSurface& surface, const Classif
   }
   const CurvatureFit& f = surface.fit();
   const double k1 = std::abs(f.k1), k2 = std::abs(f.k2);
-  if (k1 <= options.significance * f.sigma_k1 || k1 < options.min_curvature) {
+  const double sagitta = 0.5 * f.radius * f.radius * k1;
+  if (k1 <= options.significance * f.sigma_k1 || k1 < options.min_curvature ||
+      sagitta < options.min_sagitta_noise * surface.noise) {
     out.kind = SurfaceKind::kPlane;
     out.verdict = FitVerdict::Refused("planar");
     return out;

@@ -13,6 +13,9 @@ namespace asbuilt {
 struct ClassificationOptions {
   double significance = 4.0;     // a curvature is non-zero when |k| > this x its std. error
   double min_curvature = 0.5;    // 1/m; flatter (radius > 2 m) counts as a plane
+  // ... and so does a curvature whose sagitta over the patch (radius^2 |k1| / 2)
+  // stays below this many noise sigmas: a bias of the fit, not a shape.
+  double min_sagitta_noise = 1.0;
   double max_k2_ratio = 0.15;    // |k2| / |k1| above this (and significant) = doubly curved
   double flag_spread = 0.25;     // relative k1 change across scales that flags a pick...
   double refuse_spread = 0.5;    // ...and that refuses it (an edge: k1 ~ 1 / radius)
