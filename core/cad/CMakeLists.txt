@@ -13,7 +13,8 @@ endif()
 asbuilt_module(cad
   DEPS asbuilt::common asbuilt::cloud Eigen3::Eigen
   PRIVATE_DEPS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim
-               TKXSBase TKSTEP TKXDESTEP TKLCAF TKCAF TKXCAF)
+               TKXSBase TKSTEP TKXDESTEP TKLCAF TKCAF TKXCAF
+  TEST_DEPS asbuilt::io)
 # OCCT's imported targets carry no include path; SYSTEM keeps its warnings
 # (deprecated std::iterator) out of our -Werror build.
 target_include_directories(asbuilt_cad SYSTEM PRIVATE "${OpenCASCADE_INCLUDE_DIR}")
