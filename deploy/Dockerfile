@@ -5,7 +5,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 COPY deploy/debian-packages.txt /tmp/debian-packages.txt
 RUN apt-get update -qq \
  && sed -e 's/#.*//' -e 's/[[:space:]]//g' /tmp/debian-packages.txt | grep -v '^$' \
-    | xargs apt-get install -y -qq --no-install-recommends \
+    | xargs apt-get install -y -qq --no-install-recommends nodejs npm \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . /src
