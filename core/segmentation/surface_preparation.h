@@ -1,0 +1,40 @@
+// Preparation of a dataset for picking and fitting (issue 4, method step 1):
+// PCA normals with curvature and region growing, sharing one k-nearest
+// search per point (the normals' neighbourhood is the region growing's), in
+// parallel. The estimator is PCL's NormalEstimation one (plane of the k
+// nearest, curvature = surface variation), so the regions compare with PCL's
+// NormalEstimationOMP + RegionGrowing on the same parameters.
+#pragma once
+
+#include <optional>
+
+#include "core/cloud/point_cloud.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/geometry/cloud_statistics.h"
+#include "core/geometry/kdtree.h"
+#include "core/segmentation/region_growing.h"
+
+namespace asbuilt {
+
+struct SurfacePreparationOptions {
+  RegionGrowingOptions regions;  // regions.k is also the normals' k
+  // Global position the normals face (a scanner station); without one they
+  // face +z (then +x, +y), like EstimateNormals. Region growing ignores the sign.
+  std::optional<Eigen::Vector3d> viewpoint;
+};
+
+struct SurfacePreparation {
+  RegionGrowingResult regions;
+  CloudScale scale;            // measured spacing and noise (curvature threshold, later fits)
+  size_t invalid_normals = 0;  // degenerate neighbourhoods (coincident, collinear): NaN normal
+};
+
+// Fills cloud.normals() and cloud.curvature() (replacing any) and grows the
+// regions. `tree` must be built on cloud.positions(). Errors as GrowRegions,
+// plus kDegenerate for fewer than 20 points (the noise cannot be measured).
+Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const KdTree& tree,
+                                           const SurfacePreparationOptions& options = {},
+                                           const Progress& progress = {});
+
+}  // namespace asbuilt
