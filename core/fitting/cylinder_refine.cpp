@@ -145,6 +145,67 @@ double ArcDeg(const PointCloud& cloud, std::span<const uint32_t> indices, const 
   return 360.0 * (kSectors - largest_gap) / kSectors;
 }
 
+// Mixed pixels (a footprint straddling the silhouette) lie just behind a
+// pipe's visible edge, where the cylinder's tangent runs along the beam, so
+// they sit within the inlier gate but consistently outside the surface and
+// pull the radius up. On a correct fit no angular sector has a median
+// residual beyond its own uncertainty; sectors at the two ends of the seen
+// arc that do (or that are too sparse to tell) are peeled off. Then 8 deg
+// more at each end: there the beam grazes the surface and its footprint
+// averages ranges from the part of the pipe curving towards the scanner, so
+// those points sit slightly inside the surface (measured on the synth TLS
+// racks: without this the radius came out 0.5 mm small on one-sided arcs).
+// Only the solver leaves those out (peel_grazing); they stay inliers.
+std::vector<uint32_t> PeelBiasedArcEnds(const PointCloud& cloud, const std::vector<uint32_t>& inliers,
+                                        const Cylinder& c, double sigma, bool peel_grazing) {
+  constexpr int kSectors = 90;
+  constexpr size_t kMinSectorPoints = 8;
+  const int grazing_sectors = peel_grazing ? 2 : 0;
+  Eigen::Vector3d u, v;
+  Basis(c.direction, u, v);
+  std::vector<std::vector<double>> residuals(kSectors);
+  std::vector<int> sector_of(inliers.size());
+  for (size_t k = 0; k < inliers.size(); ++k) {
+    const Eigen::Vector3d p = cloud.positions()[inliers[k]].cast<double>();
+    const Eigen::Vector3d d = p - c.point;
+    const double a = std::atan2(d.dot(v), d.dot(u)) + std::numbers::pi;
+    sector_of[k] = std::clamp(static_cast<int>(a / (2 * std::numbers::pi) * kSectors), 0, kSectors - 1);
+    residuals[sector_of[k]].push_back(SignedSurfaceDistance(c, p));
+  }
+  auto good = [&](int s) {
+    auto& r = residuals[s];
+    if (r.size() < kMinSectorPoints) return false;
+    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+    const double limit = 0.5 * sigma + 3.0 * 1.2533 * sigma / std::sqrt(static_cast<double>(r.size()));
+    return std::abs(r[r.size() / 2]) <= limit;
+  };
+  // Start after the largest run of empty sectors so the arc is contiguous.
+  int start = 0, best = -1, run = 0;
+  for (int k = 0; k < 2 * kSectors; ++k) {
+    run = residuals[k % kSectors].empty() ? run + 1 : 0;
+    if (run > best && run > 0) {
+      best = std::min(run, kSectors);
+      start = (k + 1) % kSectors;
+    }
+  }
+  if (best <= 0 || best >= kSectors) return inliers;  // a full circle has no ends to peel
+  const int span = kSectors - best;
+  std::vector<char> drop(kSectors, 0);
+  int lo = 0, hi = span - 1;
+  while (lo <= hi && !good((start + lo) % kSectors)) drop[(start + lo++) % kSectors] = 1;
+  while (hi >= lo && !good((start + hi) % kSectors)) drop[(start + hi--) % kSectors] = 1;
+  for (int k = 0; k < grazing_sectors && hi - lo > 2 * grazing_sectors; ++k) {
+    drop[(start + lo++) % kSectors] = 1;
+    drop[(start + hi--) % kSectors] = 1;
+  }
+  if (lo > hi) return inliers;  // nothing good: leave the decision to the caller's checks
+  std::vector<uint32_t> kept;
+  for (size_t k = 0; k < inliers.size(); ++k) {
+    if (!drop[sector_of[k]]) kept.push_back(inliers[k]);
+  }
+  return kept;
+}
+
 struct SolveOutcome {
   Cylinder cylinder;
   int iterations = 0;
@@ -239,6 +300,7 @@ Result<CylinderFit> RefineCylinder(const PointCloud& cloud, std::span<const uint
   CylinderFit fit;
   for (int round = 0; round < options.rounds; ++round) {
     std::vector<uint32_t> inliers = SelectCylinderInliers(cloud, candidates, c, gate, options.max_normal_angle_deg);
+    if (round > 0) inliers = PeelBiasedArcEnds(cloud, inliers, c, fit.noise_sigma_m, true);
     if (inliers.size() < options.min_inliers) {
       return MakeError(ErrorCode::kDegenerate, "cylinder refinement: " + std::to_string(inliers.size()) +
                                                    " points near the cylinder, need " +
@@ -249,7 +311,7 @@ Result<CylinderFit> RefineCylinder(const PointCloud& cloud, std::span<const uint
     }
     CentreAxisPoint(cloud, inliers, c);
     const double sigma = std::max(RobustSigma(Residuals(cloud, inliers, c)), kMinNoiseSigmaM);
-    const double scale = options.loss_scale_m > 0.0 ? options.loss_scale_m : 3.0 * sigma;
+    const double scale = options.loss_scale_m > 0.0 ? options.loss_scale_m : 1.0 * sigma;
     SolveOutcome solved = Solve(cloud, inliers, c, scale, options);
     fit.iterations += solved.iterations;
     if (!solved.cylinder.point.allFinite() || !solved.cylinder.direction.allFinite() ||
@@ -262,7 +324,9 @@ Result<CylinderFit> RefineCylinder(const PointCloud& cloud, std::span<const uint
     gate = Gate(options, fit.noise_sigma_m);
   }
 
-  fit.inliers = SelectCylinderInliers(cloud, candidates, c, gate, options.max_normal_angle_deg);
+  fit.inliers = PeelBiasedArcEnds(
+      cloud, SelectCylinderInliers(cloud, candidates, c, gate, options.max_normal_angle_deg), c, fit.noise_sigma_m,
+      false);
   if (fit.inliers.size() < options.min_inliers) {
     return MakeError(ErrorCode::kDegenerate, "cylinder refinement: too few inliers after the fit");
   }

@@ -13,7 +13,7 @@
 //   "refused: picks on different pipes (radii 57.1 and 84.2 mm)"
 // Then the pipe is grown along the axis (region points within a gate of
 // the cylinder whose axial projections connect to the picks' bands without
-// a gap longer than gap_threshold_m) and refined over those inliers with
+// a gap longer than gap_threshold_m, 1.5 m by default) and refined over those inliers with
 // RefineCylinder; grow and refine run twice, so the second growth uses the
 // refined cylinder.
 #pragma once
@@ -44,8 +44,12 @@ struct MultiPickOptions {
   double max_angle_deg = 5.0;
   // Growth gate around the surface; 0 = max(3 x the bands' noise, 5 mm).
   double grow_distance_m = 0.0;
-  // Inliers further apart along the axis than this are not connected.
-  double gap_threshold_m = 0.3;
+  // Growing: inliers further apart along the axis than this are not
+  // connected. Longer than the trimming gap (FitPipesParams.gap_threshold)
+  // on purpose: a column or a cabinet in front of a pipe shadows more than
+  // 0.3 m of it, and the pipe beyond the shadow is still the same pipe
+  // (trimming then reports it as a second segment).
+  double gap_threshold_m = 1.5;
   CylinderRefineOptions refine;
 };
 

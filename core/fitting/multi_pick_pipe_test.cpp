@@ -4,7 +4,13 @@
 
 #include <numbers>
 
+#include "core/catalog/pipe_catalog.h"
+#include "core/fitting/catalog_snap.h"
 #include "core/fitting/fitting_test_scenes.h"
+#include "core/fitting/pipe_trimming.h"
+#include "core/synth/pipe_rack_scene.h"
+#include "core/synth/scan_result.h"
+#include "core/synth/tls_scanner.h"
 
 namespace asbuilt {
 namespace {
@@ -90,7 +96,9 @@ TEST(MultiPickPipe, GrowthStopsAtAGapLongerThanTheThreshold) {
   PointCloud cloud = Merge({CylinderPoints(Vector3d(0, 0, 0), truth.direction, truth.radius, 2.0, 0.0, kPi, Spec(2)),
                             CylinderPoints(Vector3d(2.0, 0, 0), truth.direction, truth.radius, 1.0, 0.0, kPi, Spec(3))});
   const PickSection picks[] = {Pick(cloud, truth, 0.0, 0.002, 0.5)};
-  auto r = FitMultiPickPipe(cloud, picks, {});
+  MultiPickOptions narrow;
+  narrow.gap_threshold_m = 0.3;
+  auto r = FitMultiPickPipe(cloud, picks, {}, narrow);
   ASSERT_TRUE(r.ok());
   ASSERT_TRUE(r->verdict.confident) << r->verdict.reason;
   for (uint32_t i : r->fit.inliers) EXPECT_LT(cloud.positions()[i].x(), 1.1f);
@@ -184,6 +192,161 @@ TEST(MultiPickPipe, BadInputIsATypedError) {
   auto r = FitMultiPickPipe(empty, std::span(&lone, 1), {});
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->verdict.refused());
+}
+
+// --- Accuracy on a scanned pipe rack against the synth ground truth ---------
+
+struct RackErrors {
+  std::vector<double> radius_mm, axis_deg;
+  std::vector<double> seen_end_mm;     // fitted end vs the true end, where the scan sees that end
+  std::vector<double> visible_end_mm;  // fitted end vs the extent of the pipe's own points
+  int pipes = 0, nominal_right = 0, untestable = 0, refused = 0, hidden_ends = 0;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+
+// The region a region-growing step would give a pick: the pipe, the
+// fittings joined to it, and the points of no object (outliers, mixed pixels).
+std::vector<uint32_t> RegionOf(const PointCloud& cloud, const synth::ObjectTruth& object) {
+  std::vector<uint32_t> region;
+  const auto& ids = cloud.object_ids();
+  const auto& joined = object.connected_to;
+  for (uint32_t i = 0; i < cloud.size(); ++i) {
+    if (ids[i] == object.id || ids[i] == synth::kNoObject ||
+        std::find(joined.begin(), joined.end(), ids[i]) != joined.end()) {
+      region.push_back(i);
+    }
+  }
+  return region;
+}
+
+// Up to two picks at 30 % / 70 % of the pipe (else 50, 15, 85 %) whose band
+// has points, each a few mm and a degree off as a per-pick fit leaves it.
+std::vector<PickSection> PicksOn(const PointCloud& cloud, const Cylinder& pipe, double length) {
+  std::vector<PickSection> picks;
+  int k = 0;
+  for (double f : {0.3, 0.7, 0.5, 0.15, 0.85}) {
+    if (picks.size() == 2) break;
+    PickSection p = Pick(cloud, pipe, f * length, k % 2 ? -0.002 : 0.003, k % 2 ? -1.0 : 1.0);
+    ++k;
+    if (p.band.size() >= 40) picks.push_back(std::move(p));
+  }
+  return picks;
+}
+
+void CompareEnds(const PointCloud& cloud, const synth::ObjectTruth& object, const Cylinder& local, double length,
+                 const Cylinder& fit, const std::vector<TrimmedSegment>& segments, RackErrors& e) {
+  double seen0 = 1e9, seen1 = -1e9;
+  for (uint32_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.object_ids()[i] != object.id) continue;
+    const double t = AxisParameter(fit, cloud.positions()[i].cast<double>());
+    seen0 = std::min(seen0, t);
+    seen1 = std::max(seen1, t);
+  }
+  const double a = AxisParameter(fit, local.point), b = AxisParameter(fit, AxisPoint(local, length));
+  const double ends[2] = {segments.front().segment.start, segments.back().segment.end};
+  const double truth[2] = {std::min(a, b), std::max(a, b)};
+  const double seen[2] = {seen0, seen1};
+  for (int k = 0; k < 2; ++k) {
+    e.visible_end_mm.push_back(std::abs(ends[k] - seen[k]) * 1e3);
+    // An end hidden from both stations (or ending in a fitting) cannot be measured.
+    if (std::abs(seen[k] - truth[k]) <= 0.01) {
+      e.seen_end_mm.push_back(std::abs(ends[k] - truth[k]) * 1e3);
+    } else {
+      ++e.hidden_ends;
+    }
+  }
+}
+
+void FitRack(uint64_t seed, RackErrors& e) {
+  synth::PipeRackOptions rack;
+  rack.origin = Vector3d(500000.0, 4000000.0, 100.0);  // georeferenced: local floats, double origin
+  rack.pipes = 6;
+  rack.levels = 2;
+  auto scene = synth::BuildPipeRack(rack, seed);
+  ASSERT_TRUE(scene.ok()) << scene.error().ToString();
+  synth::TlsOptions tls;
+  tls.stations = scene->default_stations();
+  // Only the half space towards the rack, at 0.1 deg: the rays of a full
+  // 0.2 deg sweep, four times the density on the pipes.
+  tls.horizontal_min_deg = 0.0;
+  tls.horizontal_max_deg = 180.0;
+  tls.vertical_min_deg = -15.0;
+  tls.vertical_max_deg = 60.0;
+  tls.horizontal_step_deg = tls.vertical_step_deg = 0.1;
+  tls.range_noise_sigma_m = 0.002;
+  tls.outlier_fraction = 0.10;
+  auto scan = synth::ScanTls(*scene, tls, seed + 100);
+  ASSERT_TRUE(scan.ok()) << scan.error().ToString();
+  const PointCloud& cloud = scan->cloud;
+  const synth::SceneTruth truth = synth::TruthFor(*scene, *scan);
+
+  for (const auto& object : truth.objects) {
+    if (object.type != synth::ObjectType::kPipe || !object.cylinder) continue;
+    const auto* size = catalog::DefaultPipeCatalog().FindNominal(object.cylinder->nominal, object.cylinder->standard);
+    if (size == nullptr || size->nominal_size_m < 0.5 * 0.0254 - 1e-9 || size->nominal_size_m > 24 * 0.0254 + 1e-9) {
+      continue;
+    }
+    const Cylinder local{object.cylinder->axis_point - cloud.origin(), object.cylinder->direction,
+                         object.cylinder->radius};
+    const std::vector<PickSection> picks = PicksOn(cloud, local, object.cylinder->length);
+    if (picks.empty()) {  // too little of it is seen to pick on
+      ++e.untestable;
+      continue;
+    }
+    ++e.pipes;
+    auto r = FitMultiPickPipe(cloud, picks, RegionOf(cloud, object));
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    if (!r->verdict.confident) {
+      ++e.refused;
+      ADD_FAILURE() << object.name << ": " << r->verdict.reason;
+      continue;
+    }
+    const Cylinder& fit = r->fit.cylinder;
+    e.radius_mm.push_back(std::abs(fit.radius - local.radius) * 1e3);
+    e.axis_deg.push_back(AxisAngleDeg(fit.direction, local.direction));
+    auto snap = SnapToCatalog(fit.radius);
+    ASSERT_TRUE(snap.ok());
+    if (snap->snapped() && snap->size->nominal == object.cylinder->nominal) ++e.nominal_right;
+    auto segments = TrimCylinder(cloud, r->fit.inliers, fit);
+    ASSERT_TRUE(segments.ok());
+    ASSERT_FALSE(segments->empty()) << object.name;
+    CompareEnds(cloud, object, local, object.cylinder->length, fit, *segments, e);
+  }
+}
+
+// Two racks (2 mm range noise, 10 % outliers, clutter, columns in front),
+// every straight pipe NPS 1/2..24 the scan sees enough of to pick on.
+TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
+  RackErrors e;
+  FitRack(3, e);
+  FitRack(4, e);
+  RecordProperty("pipes", e.pipes);
+  RecordProperty("untestable", e.untestable);
+  RecordProperty("nominal_right", e.nominal_right);
+  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
+  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
+  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
+  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
+  RecordProperty("seen_end_mm_median", std::to_string(Median(e.seen_end_mm)));
+  RecordProperty("seen_end_mm_max", std::to_string(Max(e.seen_end_mm)));
+  RecordProperty("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
+  // Measured (see docs/algorithms-fitting-pipes.md): 24 pipes, 24 right
+  // nominal sizes, radius error median 0.49 mm / max 1.22 mm, axis median
+  // 0.002 deg / max 0.53 deg (a 0.4 m riser between two elbows), seen ends
+  // median 20 mm. The bounds hold those with little slack.
+  EXPECT_GE(e.pipes, 20);
+  EXPECT_EQ(e.refused, 0);
+  EXPECT_GE(e.nominal_right, e.pipes * 95 / 100);
+  EXPECT_LE(Median(e.radius_mm), 0.5);
+  EXPECT_LE(Max(e.radius_mm), 1.5);
+  EXPECT_LE(Median(e.axis_deg), 0.1);
+  EXPECT_LE(Max(e.axis_deg), 0.6);
+  EXPECT_LE(Median(e.seen_end_mm), 25.0);
 }
 
 }  // namespace
