@@ -199,6 +199,7 @@ TEST(MultiPickPipe, BadInputIsATypedError) {
 struct RackErrors {
   std::vector<double> radius_mm, axis_deg;
   std::vector<double> seen_end_mm;     // fitted end vs the true end, where the scan sees that end
+  std::vector<double> open_end_mm;     // the same, only ends of pipes joined to no fitting
   std::vector<double> visible_end_mm;  // fitted end vs the extent of the pipe's own points
   int pipes = 0, nominal_right = 0, untestable = 0, refused = 0, hidden_ends = 0;
 };
@@ -256,6 +257,7 @@ void CompareEnds(const PointCloud& cloud, const synth::ObjectTruth& object, cons
     // An end hidden from both stations (or ending in a fitting) cannot be measured.
     if (std::abs(seen[k] - truth[k]) <= 0.01) {
       e.seen_end_mm.push_back(std::abs(ends[k] - truth[k]) * 1e3);
+      if (object.connected_to.empty()) e.open_end_mm.push_back(e.seen_end_mm.back());
     } else {
       ++e.hidden_ends;
     }
@@ -334,11 +336,16 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
   RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
   RecordProperty("seen_end_mm_median", std::to_string(Median(e.seen_end_mm)));
   RecordProperty("seen_end_mm_max", std::to_string(Max(e.seen_end_mm)));
+  RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
+  RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
+  RecordProperty("open_ends", static_cast<int>(e.open_end_mm.size()));
+  RecordProperty("seen_ends", static_cast<int>(e.seen_end_mm.size()));
   RecordProperty("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
   // Measured (see docs/algorithms-fitting-pipes.md): 24 pipes, 24 right
-  // nominal sizes, radius error median 0.49 mm / max 1.22 mm, axis median
-  // 0.002 deg / max 0.53 deg (a 0.4 m riser between two elbows), seen ends
-  // median 20 mm. The bounds hold those with little slack.
+  // nominal sizes, radius error median 0.49 mm / max 1.23 mm, axis median
+  // 0.002 deg / max 0.53 deg (a 0.4 m riser between two elbows), open ends
+  // median 4.6 mm / max 30 mm, ends at fittings up to 0.2 m (a tee's run
+  // continues the cylinder). The bounds hold those with little slack.
   EXPECT_GE(e.pipes, 20);
   EXPECT_EQ(e.refused, 0);
   EXPECT_GE(e.nominal_right, e.pipes * 95 / 100);
@@ -346,7 +353,9 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
   EXPECT_LE(Max(e.radius_mm), 1.5);
   EXPECT_LE(Median(e.axis_deg), 0.1);
   EXPECT_LE(Max(e.axis_deg), 0.6);
-  EXPECT_LE(Median(e.seen_end_mm), 25.0);
+  EXPECT_LE(Median(e.open_end_mm), 10.0);
+  EXPECT_LE(Max(e.open_end_mm), 35.0);
+  EXPECT_LE(Max(e.seen_end_mm), 250.0);
 }
 
 }  // namespace

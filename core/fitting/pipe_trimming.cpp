@@ -71,7 +71,18 @@ uint32_t AutoMinCount(const std::vector<size_t>& begin) {
     if (begin[k + 1] > begin[k]) counts.push_back(begin[k + 1] - begin[k]);
   }
   std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
-  return std::max<uint32_t>(3, static_cast<uint32_t>(counts[counts.size() / 2] / 10));
+  return std::max<uint32_t>(3, static_cast<uint32_t>(counts[counts.size() / 2] / 20));
+}
+
+// A boundary slice may hold a stray inlier a few centimetres beyond the
+// pipe's end: end points separated from the rest by more than ten times the
+// segment's mean spacing along the axis (and 1 cm) are not the pipe.
+void TightenEnds(const std::vector<Projected>& pts, size_t& first, size_t& last) {
+  if (last <= first) return;
+  const double spacing = (pts[last].t - pts[first].t) / static_cast<double>(last - first);
+  const double jump = std::max(10.0 * spacing, 0.01);
+  while (first < last && pts[first + 1].t - pts[first].t > jump) ++first;
+  while (last > first && pts[last].t - pts[last - 1].t > jump) --last;
 }
 
 }  // namespace
@@ -82,32 +93,34 @@ Result<std::vector<TrimmedSegment>> TrimCylinder(const PointCloud& cloud, std::s
   Cylinder axis = cylinder;
   axis.direction.normalize();
   const double slice = options.slice_length_m > 0.0 ? options.slice_length_m
-                                                     : std::min(0.02, options.gap_threshold_m / 4.0);
+                                                     : std::min(0.075, options.gap_threshold_m / 4.0);
   const std::vector<Projected> pts = ProjectSorted(cloud, inliers, axis);
   const std::vector<size_t> begin = SliceBegins(pts, slice);
   const uint32_t min_count = options.min_points_per_slice > 0 ? options.min_points_per_slice : AutoMinCount(begin);
 
   // Runs of occupied slices, joined while the gap between the last point of
-  // one and the first point of the next is at most the threshold.
-  struct Range { double start, end; };
+  // one and the first point of the next is at most the threshold; as
+  // indices into pts.
+  struct Range { size_t first, last; };
   std::vector<Range> ranges;
   for (size_t k = 0; k + 1 < begin.size(); ++k) {
     if (begin[k + 1] - begin[k] < min_count) continue;
-    const double first = pts[begin[k]].t, last = pts[begin[k + 1] - 1].t;
-    if (!ranges.empty() && first - ranges.back().end <= options.gap_threshold_m) {
-      ranges.back().end = last;
+    const size_t first = begin[k], last = begin[k + 1] - 1;
+    if (!ranges.empty() && pts[first].t - pts[ranges.back().last].t <= options.gap_threshold_m) {
+      ranges.back().last = last;
     } else {
       ranges.push_back({first, last});
     }
   }
 
   std::vector<TrimmedSegment> segments;
-  for (const Range& r : ranges) {
-    if (r.end - r.start < options.min_segment_length_m) continue;
+  for (Range r : ranges) {
+    TightenEnds(pts, r.first, r.last);
+    const double start = pts[r.first].t, end = pts[r.last].t;
+    if (end - start < options.min_segment_length_m) continue;
     TrimmedSegment seg;
-    seg.segment = {axis, r.start, r.end};
-    auto lo = std::lower_bound(pts.begin(), pts.end(), r.start, [](const Projected& p, double t) { return p.t < t; });
-    for (auto it = lo; it != pts.end() && it->t <= r.end; ++it) seg.inliers.push_back(it->index);
+    seg.segment = {axis, start, end};
+    for (size_t k = r.first; k <= r.last; ++k) seg.inliers.push_back(pts[k].index);
     std::sort(seg.inliers.begin(), seg.inliers.end());
     segments.push_back(std::move(seg));
   }

@@ -7,7 +7,8 @@
 // occupied only with min_points_per_slice inliers, so a lone point far along
 // the axis (a ghost return that happens to lie on the surface) neither
 // extends a segment nor bridges a gap. Segment ends are the extreme inlier
-// projections inside the first and last occupied slices.
+// projections inside the first and last occupied slices, less end points
+// separated from the rest by more than ten mean spacings (and 1 cm).
 #pragma once
 
 #include <cstdint>
@@ -26,10 +27,11 @@ inline constexpr double kDefaultMinSegmentLengthM = 0.05;
 struct TrimOptions {
   double gap_threshold_m = kDefaultGapThresholdM;          // (0, 100]
   double min_segment_length_m = kDefaultMinSegmentLengthM;  // [0, 100]
-  // Slice length along the axis; 0 = min(2 cm, gap / 4). At most the gap.
+  // Slice length along the axis; 0 = min(7.5 cm, gap / 4). At most the gap.
   double slice_length_m = 0.0;
-  // Inliers a slice needs to count; 0 = a tenth of the median occupied
-  // slice's count, at least 3.
+  // Inliers a slice needs to count; 0 = a twentieth of the median occupied
+  // slice's count, at least 3 (the far end of a small pipe seen from afar
+  // has a tenth of the density near the scanner and must still count).
   uint32_t min_points_per_slice = 0;
 };
 
