@@ -343,16 +343,18 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
   RecordProperty("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
   // Measured (see docs/algorithms-fitting-pipes.md): 24 pipes, 24 right
   // nominal sizes, radius error median 0.49 mm / max 1.23 mm, axis median
-  // 0.002 deg / max 0.53 deg (a 0.4 m riser between two elbows), open ends
-  // median 4.6 mm / max 30 mm, ends at fittings up to 0.2 m (a tee's run
-  // continues the cylinder). The bounds hold those with little slack.
+  // 0.002 deg / max 0.16 deg (a 0.4 m riser between two elbows), seen ends
+  // median 8.6 mm, open ends median 4.6 mm / max 30 mm, ends at tees up to
+  // 0.2 m (a tee's run continues the cylinder). The bounds hold those with
+  // little slack.
   EXPECT_GE(e.pipes, 20);
   EXPECT_EQ(e.refused, 0);
   EXPECT_GE(e.nominal_right, e.pipes * 95 / 100);
   EXPECT_LE(Median(e.radius_mm), 0.5);
   EXPECT_LE(Max(e.radius_mm), 1.5);
   EXPECT_LE(Median(e.axis_deg), 0.1);
-  EXPECT_LE(Max(e.axis_deg), 0.6);
+  EXPECT_LE(Max(e.axis_deg), 0.2);
+  EXPECT_LE(Median(e.seen_end_mm), 10.0);
   EXPECT_LE(Median(e.open_end_mm), 10.0);
   EXPECT_LE(Max(e.open_end_mm), 35.0);
   EXPECT_LE(Max(e.seen_end_mm), 250.0);

@@ -11,6 +11,7 @@ namespace {
 struct Projected {
   double t;
   uint32_t index;
+  double residual;  // |surface distance|
 };
 
 Status Validate(const PointCloud& cloud, std::span<const uint32_t> inliers, const Cylinder& c,
@@ -45,7 +46,10 @@ Status Validate(const PointCloud& cloud, std::span<const uint32_t> inliers, cons
 std::vector<Projected> ProjectSorted(const PointCloud& cloud, std::span<const uint32_t> inliers, const Cylinder& c) {
   std::vector<Projected> out;
   out.reserve(inliers.size());
-  for (uint32_t i : inliers) out.push_back({AxisParameter(c, cloud.positions()[i].cast<double>()), i});
+  for (uint32_t i : inliers) {
+    const Eigen::Vector3d p = cloud.positions()[i].cast<double>();
+    out.push_back({AxisParameter(c, p), i, std::abs(SignedSurfaceDistance(c, p))});
+  }
   std::sort(out.begin(), out.end(), [](const Projected& a, const Projected& b) {
     return a.t != b.t ? a.t < b.t : a.index < b.index;
   });
@@ -85,6 +89,30 @@ void TightenEnds(const std::vector<Projected>& pts, size_t& first, size_t& last)
   while (last > first && pts[last].t - pts[last - 1].t > jump) --last;
 }
 
+// Where a pipe runs into an elbow the surface leaves the cylinder slowly,
+// so the first centimetres of the elbow are still inliers, but their mean
+// |residual| grows. Windows of points are walked in from each end while
+// their mean |residual| is above 1.5 x the whole segment's.
+void CutDeviatingEnds(const std::vector<Projected>& pts, size_t& first, size_t& last) {
+  const size_t n = last - first + 1;
+  const size_t window = std::max<size_t>(20, n / 100);
+  if (n < 4 * window) return;
+  double total = 0.0;
+  for (size_t k = first; k <= last; ++k) total += pts[k].residual;
+  const double limit = 1.5 * total / static_cast<double>(n);
+  auto mean = [&](size_t from) {
+    double sum = 0.0;
+    for (size_t k = from; k < from + window; ++k) sum += pts[k].residual;
+    return sum / static_cast<double>(window);
+  };
+  const size_t step = window / 2;
+  size_t lo = first, hi = last;
+  while (hi - lo + 1 > 4 * window && mean(lo) > limit) lo += step;
+  while (hi - lo + 1 > 4 * window && mean(hi + 1 - window) > limit) hi -= step;
+  first = lo;
+  last = hi;
+}
+
 }  // namespace
 
 Result<std::vector<TrimmedSegment>> TrimCylinder(const PointCloud& cloud, std::span<const uint32_t> inliers,
@@ -115,6 +143,7 @@ Result<std::vector<TrimmedSegment>> TrimCylinder(const PointCloud& cloud, std::s
 
   std::vector<TrimmedSegment> segments;
   for (Range r : ranges) {
+    CutDeviatingEnds(pts, r.first, r.last);
     TightenEnds(pts, r.first, r.last);
     const double start = pts[r.first].t, end = pts[r.last].t;
     if (end - start < options.min_segment_length_m) continue;

@@ -1,5 +1,7 @@
 #include "core/fitting/pipe_trimming.h"
 
+#include "core/fitting/cylinder_refine.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@ namespace asbuilt {
 namespace {
 
 using Eigen::Vector3d;
+constexpr double kPi = std::numbers::pi;
 
 const Cylinder kAxis{Vector3d(10.0, 20.0, 3.0), Vector3d(0.6, 0.8, 0.0), 0.05};
 
@@ -65,6 +68,39 @@ TEST(PipeTrimming, SplitsAtLongGapsDropsShortPiecesAndIgnoresLoneInliers) {
   ASSERT_EQ(r->size(), 4u);
   EXPECT_NEAR((*r)[3].segment.start, 4.6, 0.005);
   EXPECT_NEAR((*r)[3].segment.end, 4.63, 0.005);
+}
+
+TEST(PipeTrimming, StopsWhereThePipeRunsIntoAnElbow) {
+  // NPS 4 (r 57.15 mm) along x from 0 to 1 m, then a long-radius elbow
+  // (R = 152.4 mm) bending up; seen from +y, 2 mm noise.
+  const double r = 0.05715, R = 0.1524;
+  const Cylinder pipe{Vector3d::Zero(), Vector3d::UnitX(), r};
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 0.002);
+  PointCloud cloud;
+  for (int k = 0; k < 6000; ++k) {
+    const double phi = kPi * (uni(rng) - 0.5), rr = r + g(rng);
+    const Vector3d side(0, std::cos(phi), 0);
+    cloud.positions().push_back((Vector3d(uni(rng), 0, 0) + rr * (side + Vector3d(0, 0, std::sin(phi)))).cast<float>());
+  }
+  for (int k = 0; k < 2400; ++k) {
+    const double theta = 0.5 * kPi * uni(rng), phi = kPi * (uni(rng) - 0.5), rr = r + g(rng);
+    const Vector3d centre(1.0 + R * std::sin(theta), 0, R * (1 - std::cos(theta)));
+    const Vector3d n1(-std::sin(theta), 0, std::cos(theta));
+    cloud.positions().push_back((centre + rr * (std::cos(phi) * Vector3d::UnitY() + std::sin(phi) * n1)).cast<float>());
+  }
+  // The elbow's first centimetres are within 3 sigma of the cylinder.
+  const auto inliers = SelectCylinderInliers(cloud, All(cloud), pipe, 0.006);
+  double furthest = 0.0;
+  for (uint32_t i : inliers) furthest = std::max(furthest, double(cloud.positions()[i].x()));
+  EXPECT_GT(furthest, 1.03);
+  auto r1 = TrimCylinder(cloud, inliers, pipe);
+  ASSERT_TRUE(r1.ok());
+  ASSERT_EQ(r1->size(), 1u);
+  EXPECT_NEAR((*r1)[0].segment.start, 0.0, 0.005);
+  EXPECT_NEAR((*r1)[0].segment.end, 1.0, 0.035);
+  EXPECT_LT((*r1)[0].segment.end, furthest - 0.01) << furthest;
 }
 
 TEST(PipeTrimming, ReversedDirectionGivesTheSameSegmentsMirrored) {
