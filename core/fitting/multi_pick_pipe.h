@@ -10,12 +10,14 @@
 // problem instead of a cylinder:
 //   "refused: picks disagree on the axis direction (pick 2 is 31.0 deg off)"
 //   "refused: picks on different pipes (pick 1's section centre is 0.210 m from the common axis)"
+//   "refused: picks are not on one straight pipe (their centres' line is 14.0 deg off the axis)"
 //   "refused: picks on different pipes (radii 57.1 and 84.2 mm)"
 // Then the pipe is grown along the axis (region points within a gate of
-// the cylinder whose axial projections connect to the picks' bands without
-// a gap longer than gap_threshold_m, 1.5 m by default) and refined over those inliers with
-// RefineCylinder; grow and refine run twice, so the second growth uses the
-// refined cylinder.
+// the cylinder whose axial projections connect to a pick's section centre
+// without a gap longer than gap_threshold_m, 1.5 m by default) and refined
+// over those points with RefineCylinder; grow and refine run three times,
+// so later growth uses the refined cylinder. See
+// docs/algorithms-fitting-pipes.md.
 #pragma once
 
 #include <cstdint>
