@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "core/fitting/pipe_trimming.h"
 
@@ -45,10 +46,11 @@ Status Validate(const PointCloud& cloud, std::span<const PickSection> picks, std
       return MakeError(ErrorCode::kInvalidData, "region: index " + std::to_string(i) + " outside the cloud");
     }
   }
-  for (double v : {o.axis_tolerance_m, o.radius_tolerance_m, o.grow_distance_m}) {
-    if (!std::isfinite(v) || v < 0.0 || v > 10.0) {
-      return bad("axis_tolerance_m/radius_tolerance_m/grow_distance_m", "must be in [0, 10] m");
-    }
+  const std::pair<const char*, double> lengths[] = {{"axis_tolerance_m", o.axis_tolerance_m},
+                                                    {"radius_tolerance_m", o.radius_tolerance_m},
+                                                    {"grow_distance_m", o.grow_distance_m}};
+  for (const auto& [field, v] : lengths) {
+    if (!std::isfinite(v) || v < 0.0 || v > 10.0) return bad(field, "must be in [0, 10] m (0 = default)");
   }
   if (!std::isfinite(o.max_angle_deg) || o.max_angle_deg <= 0.0 || o.max_angle_deg > 90.0) {
     return bad("max_angle_deg", "must be in (0, 90]");

@@ -184,6 +184,11 @@ TEST(MultiPickPipe, BadInputIsATypedError) {
   o.max_angle_deg = 0;
   EXPECT_EQ(FitMultiPickPipe(cloud, std::span(&ok, 1), {}, o).error().code, ErrorCode::kInvalidArgument);
   o = {};
+  o.radius_tolerance_m = NAN;
+  auto bad = FitMultiPickPipe(cloud, std::span(&ok, 1), {}, o);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("radius_tolerance_m"), std::string::npos) << bad.error().message;
+  o = {};
   o.gap_threshold_m = -1;
   EXPECT_EQ(FitMultiPickPipe(cloud, std::span(&ok, 1), {}, o).error().code, ErrorCode::kInvalidArgument);
   // An empty cloud: nothing to grow, a verdict.
