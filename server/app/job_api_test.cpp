@@ -148,20 +148,20 @@ TEST_F(StackTest, AJobOnAnotherJobsArtifactWaitsForItThenRuns) {
 
 TEST_F(StackTest, AJobTypeWithoutAHandlerFailsWithAClearReasonAndDependantsFailToo) {
   const std::string cloud = UploadCloud("floor.ply", 10);
-  v1::SubmitJobRequest fit;
-  fit.set_type(v1::JOB_TYPE_FIT_PIPES);
-  fit.add_inputs()->set_dataset_id(cloud);
-  const v1::Job job = Submit(fit);
+  v1::SubmitJobRequest segment;  // no segment handler in this build yet
+  segment.set_type(v1::JOB_TYPE_SEGMENT);
+  segment.add_inputs()->set_dataset_id(cloud);
+  const v1::Job job = Submit(segment);
   v1::SubmitJobRequest after = Preprocess(cloud);
   after.clear_inputs();
   auto* ref = after.add_inputs()->mutable_artifact();
   ref->set_job_id(job.id());
-  ref->set_artifact_name("inliers.ply");
+  ref->set_artifact_name("segments.ply");
   grpc::Status st;
   const v1::Job dependant = Submit(after, &st);
   const v1::Job failed = WaitFinal(job.id());
   ASSERT_EQ(failed.state(), v1::JOB_STATE_FAILED);
-  EXPECT_NE(failed.error().reason().find("fit_pipes"), std::string::npos) << failed.error().reason();
+  EXPECT_NE(failed.error().reason().find("'segment' has no handler"), std::string::npos) << failed.error().reason();
   if (st.ok()) {  // submitted before the first one failed: it fails with the reason
     const v1::Job chained = WaitFinal(dependant.id());
     EXPECT_EQ(chained.state(), v1::JOB_STATE_FAILED);

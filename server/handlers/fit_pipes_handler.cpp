@@ -1,0 +1,194 @@
+#include "server/handlers/fit_pipes_handler.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "asbuilt/v1/jobs.pb.h"
+#include "core/catalog/catalog_reader.h"
+#include "core/fitting/multi_pick_pipe.h"
+#include "core/fitting/pick_fit.h"
+#include "server/handlers/fit_pipes_outputs.h"
+#include "server/handlers/fitted_pipe.h"
+#include "server/handlers/fitting_preparation.h"
+#include "server/handlers/job_inputs.h"
+
+namespace asbuilt::handlers {
+namespace {
+
+Error Cancelled(const std::string& stage) { return MakeError(ErrorCode::kCancelled, "cancelled during " + stage); }
+
+void Note(jobs::JobContext& context, storage::MessageLevel level, const std::string& text) {
+  (void)context.AddMessage(level, text);
+}
+
+PickFitParams PickParams(const v1::FitPipesParams& p) {
+  PickFitParams params;
+  params.neighborhood_radius = p.neighborhood_radius();
+  params.band_width = p.band_width();
+  params.max_axis_iterations = p.max_axis_iterations();
+  params.axis_convergence_deg = p.axis_convergence_deg();
+  params.robust_loss_scale = p.robust_loss_scale();
+  return params;
+}
+
+MultiPickOptions MultiOptions(const v1::FitPipesParams& p) {
+  MultiPickOptions options;
+  if (p.gap_threshold() > 0) options.gap_threshold_m = p.gap_threshold();
+  options.refine.loss_scale_m = p.robust_loss_scale();
+  return options;
+}
+
+TrimOptions TrimFrom(const v1::FitPipesParams& p) {
+  TrimOptions options;
+  if (p.gap_threshold() > 0) options.gap_threshold_m = p.gap_threshold();
+  if (p.min_segment_length() > 0) options.min_segment_length_m = p.min_segment_length();
+  return options;
+}
+
+// The region most of the picks' band points lie in: the fit grows inside
+// it (a coarse surface region keeps a pipe apart from the wall it runs
+// along). Empty = the whole cloud, when the bands fall in no region.
+std::vector<uint32_t> RegionOf(const PreparedCloud& prepared, std::span<const PickSection> sections) {
+  std::map<int32_t, size_t> votes;
+  const auto& labels = prepared.cloud.labels();
+  for (const auto& s : sections) {
+    for (uint32_t i : s.band) {
+      if (i < labels.size() && labels[i] >= 0) ++votes[labels[i]];
+    }
+  }
+  if (votes.empty()) return {};
+  const auto best = std::max_element(votes.begin(), votes.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  return prepared.regions[static_cast<size_t>(best->first)];
+}
+
+class PipeFitter {
+ public:
+  PipeFitter(jobs::JobContext& context, const PreparedCloud& prepared, const v1::FitPipesParams& params,
+             const SnapOptions& snap)
+      : context_(context), prepared_(prepared), params_(params), snap_(snap) {}
+
+  Result<FittedPipe> Fit(const v1::SeedGroup& group, const Progress& progress) {
+    FittedPipe pipe;
+    pipe.id = group.object_id();
+    std::vector<PickSection> sections;
+    std::string first_refusal;
+    for (int i = 0; i < group.points_size(); ++i) {
+      const auto& p = group.points(i);
+      pipe.picks.emplace_back(p.x(), p.y(), p.z());
+      const Eigen::Vector3d local = pipe.picks.back() - prepared_.cloud.origin();
+      auto fit = FitPick(prepared_.cloud, *prepared_.tree, prepared_.scale, local, PickParams(params_),
+                         progress.Sub(static_cast<double>(i) / group.points_size(),
+                                      static_cast<double>(i + 1) / group.points_size()));
+      if (!fit.ok()) {
+        if (fit.error().code == ErrorCode::kCancelled) return fit.error();
+        if (first_refusal.empty()) first_refusal = "refused: pick " + std::to_string(i) + ": " + fit.error().message;
+        continue;
+      }
+      if (!fit->has_cylinder) {
+        if (first_refusal.empty()) first_refusal = fit->verdict.reason;
+        continue;
+      }
+      sections.push_back(PickSection{fit->cylinder, fit->band});
+    }
+    if (sections.empty()) {
+      pipe.verdict.reason = first_refusal.empty() ? "refused: no pick" : first_refusal;
+      return pipe;
+    }
+    const std::vector<uint32_t> region = RegionOf(prepared_, sections);
+    auto joined = FitMultiPickPipe(prepared_.cloud, sections, region, MultiOptions(params_));
+    if (!joined.ok()) return MakeError(joined.error().code, "object " + pipe.id + ": " + joined.error().message);
+    pipe.verdict = joined->verdict;
+    if (!joined->verdict.confident && joined->verdict.refused()) return pipe;
+    pipe.fit = joined->fit;
+    pipe.has_fit = true;
+    auto snapped = SnapToCatalog(pipe.fit.cylinder.radius, snap_);
+    if (!snapped.ok()) return MakeError(snapped.error().code, "object " + pipe.id + ": " + snapped.error().message);
+    pipe.snap = *snapped;
+    auto segments = TrimCylinder(prepared_.cloud, pipe.fit.inliers, pipe.fit.cylinder, TrimFrom(params_));
+    if (!segments.ok()) return MakeError(segments.error().code, "object " + pipe.id + ": " + segments.error().message);
+    pipe.segments = std::move(*segments);
+    if (pipe.segments.empty() && pipe.verdict.confident) pipe.verdict = FitVerdict::Flagged("no segment long enough");
+    return pipe;
+  }
+
+ private:
+  jobs::JobContext& context_;
+  const PreparedCloud& prepared_;
+  const v1::FitPipesParams& params_;
+  const SnapOptions& snap_;
+};
+
+std::string Describe(const FittedPipe& pipe) {
+  if (!pipe.has_fit) return fmt::format("{}: {}", pipe.id, pipe.verdict.reason);
+  const std::string size = pipe.snap.snapped() ? pipe.snap.size->standard + " " + pipe.snap.size->nominal : "unsnapped";
+  return fmt::format("{}: {} r = {:.1f} mm ({}), {} segment(s), {} inliers, rms {:.2f} mm", pipe.id,
+                     pipe.verdict.confident ? "pipe" : pipe.verdict.reason, pipe.fit.cylinder.radius * 1e3, size,
+                     pipe.segments.size(), pipe.fit.inliers.size(), pipe.fit.rms_m * 1e3);
+}
+
+}  // namespace
+
+Status FitPipesHandler::Run(jobs::JobContext& context) {
+  auto request = ParseJobRequest(context.job());
+  if (!request.ok()) return request.error();
+  const v1::FitPipesParams& params = request->params().fit_pipes();
+  if (request->seeds_size() == 0) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     "fit_pipes: automatic mode (no seed picks) is not in this build yet; give one OBJECT seed "
+                     "group per pipe");
+  }
+  auto input = ResolveJobInput(context.store(), context.blobs(), request->inputs(0), "inputs[0]");
+  if (!input.ok()) return input.error();
+  if (input->kind && *input->kind != storage::DatasetKind::kPointCloud) {
+    return MakeError(ErrorCode::kFailedPrecondition, DescribeInput(*input) + " is not a point cloud");
+  }
+  SnapOptions snap;
+  if (params.snap_tolerance() > 0) snap.tolerance_m = params.snap_tolerance();
+  snap.standards.assign(params.standards().begin(), params.standards().end());
+  snap.site_catalog_only = params.site_catalog_only();
+  std::optional<catalog::CatalogFile> site;
+  if (params.has_site_catalog()) {
+    auto catalog_input = ResolveJobInput(context.store(), context.blobs(), params.site_catalog(),
+                                         "params.fit_pipes.site_catalog");
+    if (!catalog_input.ok()) return catalog_input.error();
+    auto read = catalog::ReadPipeCatalogFile(catalog_input->path);
+    if (!read.ok()) return MakeError(read.error().code, DescribeInput(*catalog_input) + ": " + read.error().message);
+    site = std::move(*read);
+    snap.site_catalog = &site->catalog;
+  }
+
+  const Progress& progress = context.progress();
+  FittingPreparationOptions preparation;
+  preparation.threads = context.threads();
+  auto prepared = PrepareForFitting(context, *input, preparation, progress.Sub(0.0, 0.6));
+  if (!prepared.ok()) return prepared.error();
+  Note(context, storage::MessageLevel::kInfo,
+       fmt::format("{} {}: {} points, {} regions, spacing {:.1f} mm, noise {:.2f} mm{}",
+                   prepared->from_cache ? "preparation reused for" : "prepared", DescribeInput(*input),
+                   prepared->cloud.size(), prepared->regions.size(), prepared->scale.spacing * 1e3,
+                   prepared->scale.noise * 1e3,
+                   prepared->duplicates_removed > 0
+                       ? fmt::format(", {} near-duplicates removed", prepared->duplicates_removed)
+                       : ""));
+
+  PipeFitter fitter(context, *prepared, params, snap);
+  std::vector<FittedPipe> pipes;
+  const int groups = request->seeds_size();
+  for (int g = 0; g < groups; ++g) {
+    const double from = 0.6 + 0.3 * g / groups;
+    const double to = 0.6 + 0.3 * (g + 1) / groups;
+    if (!progress.Update("fit " + request->seeds(g).object_id(), from)) return Cancelled("fit");
+    auto pipe = fitter.Fit(request->seeds(g), progress.Sub(from, to));
+    if (!pipe.ok()) return pipe.error();
+    Note(context, pipe->verdict.confident ? storage::MessageLevel::kInfo : storage::MessageLevel::kWarning,
+         Describe(*pipe));
+    pipes.push_back(std::move(*pipe));
+  }
+  if (!progress.Update("write", 0.9)) return Cancelled("write");
+  return WriteFitPipesOutputs(context, *prepared, *input, pipes, progress.Sub(0.9, 1.0));
+}
+
+}  // namespace asbuilt::handlers
