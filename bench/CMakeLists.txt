@@ -3,7 +3,7 @@
 # land in build/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 add_subdirectory(server_load)
-find_package(PCL 1.13 QUIET COMPONENTS common io features kdtree search)
+find_package(PCL 1.13 QUIET COMPONENTS common io features kdtree search segmentation)
 find_package(Open3D QUIET)
 find_package(OpenMP QUIET)
 if(NOT PCL_FOUND OR NOT Open3D_FOUND OR NOT OpenMP_CXX_FOUND)

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,5 +21,23 @@ double PclNormals(const std::vector<Eigen::Vector3f>& points, int k, int threads
                   std::vector<Eigen::Vector3f>& normals);
 double Open3dNormals(const std::vector<Eigen::Vector3f>& points, int k,
                      std::vector<Eigen::Vector3f>& normals);
+
+// PCL's preparation as a PCL user writes it: NormalEstimationOMP with the k
+// nearest (`threads`), then RegionGrowing with the same k, smoothness (deg),
+// curvature threshold and minimum region size, each with its own
+// pcl::search::KdTree. Seconds exclude the data conversion.
+struct PclPreparation {
+  double normals_seconds = 0.0;
+  double regions_seconds = 0.0;
+  std::vector<int32_t> labels;  // per point: PCL's cluster index, -1 = none
+};
+PclPreparation PclNormalsAndRegionGrowing(const std::vector<Eigen::Vector3f>& points, int k, int threads,
+                                          double smoothness_deg, double curvature_threshold,
+                                          size_t min_region_size);
+// RegionGrowing alone on given normals and curvature (e.g. AsBuilt's), to
+// separate the growth from the normals. Returns its seconds.
+double PclRegionGrowing(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                        const std::vector<float>& curvature, int k, double smoothness_deg,
+                        double curvature_threshold, size_t min_region_size, std::vector<int32_t>& labels);
 
 }  // namespace asbuilt::bench

@@ -94,11 +94,10 @@ Status ValidateRegionGrowingOptions(const RegionGrowingOptions& options) {
   return Status::Ok();
 }
 
-Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vector3f> normals,
-                                                     std::span<const float> curvature,
-                                                     const NeighborLists& neighbors,
-                                                     const RegionGrowingOptions& options,
-                                                     const Progress& progress) {
+Result<RegionGrowingResult> GrowRegionsFromSeeds(std::span<const Eigen::Vector3f> normals,
+                                                 std::span<const float> curvature, const NeighborLists& neighbors,
+                                                 std::span<const uint32_t> seed_order,
+                                                 const RegionGrowingOptions& options, const Progress& progress) {
   RegionGrowingOptions checked = options;
   checked.k = std::max(neighbors.k, 3);  // lists of a tiny cloud are shorter than 3
   if (Status s = ValidateRegionGrowingOptions(checked); !s.ok()) return s.error();
@@ -110,14 +109,16 @@ Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vect
   const size_t n = normals.size();
   RegionGrowingResult result;
   result.curvature_threshold = options.curvature_threshold;
-  std::vector<uint8_t> usable(n);
   std::vector<int32_t> grown(n, kUnlabelled);
   for (size_t i = 0; i < n; ++i) {
-    usable[i] = normals[i].allFinite() && std::isfinite(curvature[i]);
-    if (!usable[i]) grown[i] = kUnusable;
+    if (!normals[i].allFinite() || !std::isfinite(curvature[i])) {
+      grown[i] = kUnusable;
+      ++result.invalid_points;
+    }
   }
-  result.invalid_points = static_cast<size_t>(std::count(usable.begin(), usable.end(), uint8_t{0}));
-  const std::vector<uint32_t> order = SeedOrder(curvature, usable);
+  for (const uint32_t seed : seed_order) {
+    if (seed >= n || grown[seed] == kUnusable) return Invalid("seed order names an unusable or missing point");
+  }
 
   const float cos_threshold = CosineThreshold(options.smoothness_deg);
   const auto curvature_threshold = static_cast<float>(options.curvature_threshold);
@@ -125,13 +126,13 @@ Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vect
   std::vector<uint32_t> queue;
   size_t labelled = 0;
   size_t next_report = 0;
-  for (const uint32_t seed : order) {
+  for (const uint32_t seed : seed_order) {
     if (grown[seed] != kUnlabelled) continue;
     const auto id = static_cast<int32_t>(sizes.size());
     sizes.push_back(GrowOne(seed, id, normals, curvature, neighbors, cos_threshold, curvature_threshold, grown, queue));
     labelled += sizes.back();
     if (labelled >= next_report) {
-      if (!progress.Update("regions", static_cast<double>(labelled) / static_cast<double>(order.size()))) {
+      if (!progress.Update("regions", static_cast<double>(labelled) / static_cast<double>(seed_order.size()))) {
         return MakeError(ErrorCode::kCancelled, "region growing cancelled");
       }
       next_report = labelled + 65536;
@@ -140,6 +141,20 @@ Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vect
   AssembleRegions(grown, sizes, options, result);
   progress.Update("regions", 1.0);
   return result;
+}
+
+Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vector3f> normals,
+                                                     std::span<const float> curvature,
+                                                     const NeighborLists& neighbors,
+                                                     const RegionGrowingOptions& options,
+                                                     const Progress& progress) {
+  std::vector<uint8_t> usable(normals.size());
+  for (size_t i = 0; i < normals.size(); ++i) usable[i] = normals[i].allFinite();
+  if (curvature.size() != normals.size()) {
+    return GrowRegionsFromSeeds(normals, curvature, neighbors, {}, options, progress);  // names the mismatch
+  }
+  const std::vector<uint32_t> order = SeedOrder(curvature, usable);
+  return GrowRegionsFromSeeds(normals, curvature, neighbors, order, options, progress);
 }
 
 Result<RegionGrowingResult> GrowRegions(const PointCloud& cloud, const KdTree& tree,

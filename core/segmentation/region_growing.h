@@ -78,5 +78,11 @@ Result<RegionGrowingResult> GrowRegionsFromNeighbors(std::span<const Eigen::Vect
                                                      const NeighborLists& neighbors,
                                                      const RegionGrowingOptions& options,
                                                      const Progress& progress = {});
+// The same with the seeds given (e.g. SeedOrder of the points in another
+// order, see PrepareSurfaces): each usable point once, as SeedOrder gives them.
+Result<RegionGrowingResult> GrowRegionsFromSeeds(std::span<const Eigen::Vector3f> normals,
+                                                 std::span<const float> curvature, const NeighborLists& neighbors,
+                                                 std::span<const uint32_t> seed_order,
+                                                 const RegionGrowingOptions& options, const Progress& progress = {});
 
 }  // namespace asbuilt

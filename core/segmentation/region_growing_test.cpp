@@ -157,8 +157,7 @@ TEST(RegionGrowing, RegionsAreSortedBySizeWithAscendingIndices) {
 
 TEST(RegionGrowing, PipeRackPlanesAreOneRegionEachAndPipesStaySeparate) {
   auto s = segmentation_testing::ScanRack(0.4, 3);
-  const KdTree tree(s.cloud.positions());
-  auto prep = PrepareSurfaces(s.cloud, tree);
+  auto prep = PrepareSurfaces(s.cloud);
   ASSERT_TRUE(prep.ok()) << prep.error().ToString();
   const RegionGrowingResult& r = prep->regions;
   std::vector<int32_t> plane_labels;
@@ -188,8 +187,7 @@ TEST(RegionGrowing, PipeRackPlanesAreOneRegionEachAndPipesStaySeparate) {
 
 TEST(RegionGrowing, PrecastYardGroundIsOneRegion) {
   auto s = segmentation_testing::ScanPrecastYard(0.4, 5);
-  const KdTree tree(s.cloud.positions());
-  auto prep = PrepareSurfaces(s.cloud, tree);
+  auto prep = PrepareSurfaces(s.cloud);
   ASSERT_TRUE(prep.ok()) << prep.error().ToString();
   const RegionGrowingResult& r = prep->regions;
   const auto ground = ObjectsOfType(s.scene, synth::ObjectType::kGround);

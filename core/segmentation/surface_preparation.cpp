@@ -1,13 +1,17 @@
 #include "core/segmentation/surface_preparation.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
 
 #include "core/geometry/finite_check.h"
+#include "core/geometry/kdtree.h"
 #include "core/geometry/local_pca.h"
+#include "core/geometry/morton_order.h"
 #include "core/segmentation/curvature_threshold.h"
 #include "core/segmentation/neighbor_lists.h"
+#include "core/segmentation/seed_order.h"
 
 namespace asbuilt {
 
@@ -22,38 +26,23 @@ Eigen::Vector3f OrientUp(const Eigen::Vector3f& n) {
   return n;
 }
 
-}  // namespace
-
-Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const KdTree& tree,
-                                           const SurfacePreparationOptions& options, const Progress& progress) {
-  const RegionGrowingOptions& rg = options.regions;
-  if (Status s = ValidateRegionGrowingOptions(rg); !s.ok()) return s.error();
-  if (cloud.empty()) return MakeError(ErrorCode::kInvalidData, "surface preparation: the cloud is empty");
-  if (Status s = RequireFinitePositions(cloud, "surface preparation"); !s.ok()) return s.error();
-  if (tree.size() != cloud.size()) {
-    return MakeError(ErrorCode::kInvalidArgument, "surface preparation: the k-d tree was built on another cloud");
-  }
-  SurfacePreparation out;
-  auto scale = EstimateCloudScale(cloud, tree, {.max_samples = 20000, .threads = rg.threads}, progress.Sub(0.0, 0.05));
-  if (!scale.ok()) {
-    return MakeError(scale.error().code, "surface preparation: measuring spacing and noise: " + scale.error().message);
-  }
-  out.scale = *scale;
-
-  const auto& pts = cloud.positions();
-  cloud.normals().resize(cloud.size());
-  cloud.curvature().resize(cloud.size());
+// PCA normals and curvature of the Z-ordered copy `work`, one k-nearest
+// search a point, kept as neighbour lists for the growth.
+Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& tree, const SurfacePreparationOptions& options,
+                                          std::vector<Eigen::Vector3f>& normals, std::vector<float>& curvature,
+                                          size_t& invalid_count, const Progress& progress) {
+  const auto& pts = work.positions();
+  normals.resize(pts.size());
+  curvature.resize(pts.size());
   std::optional<Eigen::Vector3f> viewpoint;
-  if (options.viewpoint) viewpoint = cloud.LocalFromGlobal(*options.viewpoint);
+  if (options.viewpoint) viewpoint = work.LocalFromGlobal(*options.viewpoint);
   std::atomic<size_t> invalid{0};
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  // Runs on the worker that found point i's neighbours: one search serves
-  // both the normal and the region growing.
   auto estimate_normal = [&](size_t i, std::span<const uint32_t> neighbors) {
     const LocalPca pca = ComputeLocalPca(pts, neighbors, pts[i]);
     if (!pca.valid) {
-      cloud.normals()[i] = Eigen::Vector3f::Constant(nan);
-      cloud.curvature()[i] = nan;
+      normals[i] = Eigen::Vector3f::Constant(nan);
+      curvature[i] = nan;
       invalid.fetch_add(1, std::memory_order_relaxed);
       return;
     }
@@ -63,19 +52,77 @@ Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const KdTree& tree
     } else {
       normal = OrientUp(normal);
     }
-    cloud.normals()[i] = normal;
-    cloud.curvature()[i] = pca.curvature;
+    normals[i] = normal;
+    curvature[i] = pca.curvature;
   };
-  auto lists = FindNeighborLists(pts, tree, {.k = rg.k, .threads = rg.threads}, progress.Sub(0.05, 0.85),
+  auto lists = FindNeighborLists(pts, tree, {.k = options.regions.k, .threads = options.regions.threads}, progress,
                                  estimate_normal);
+  invalid_count = invalid.load();
+  return lists;
+}
+
+// Labels and regions of the Z-ordered copy, in the cloud's order.
+void ToCloudOrder(const std::vector<uint32_t>& order, RegionGrowingResult& r) {
+  std::vector<int32_t> labels(r.labels.size());
+  for (size_t j = 0; j < order.size(); ++j) labels[order[j]] = r.labels[j];
+  r.labels = std::move(labels);
+  for (auto& region : r.regions) {
+    for (auto& i : region) i = order[i];
+    std::sort(region.begin(), region.end());
+  }
+}
+
+}  // namespace
+
+Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePreparationOptions& options,
+                                           const Progress& progress) {
+  const RegionGrowingOptions& rg = options.regions;
+  if (Status s = ValidateRegionGrowingOptions(rg); !s.ok()) return s.error();
+  if (cloud.empty()) return MakeError(ErrorCode::kInvalidData, "surface preparation: the cloud is empty");
+  if (Status s = RequireFinitePositions(cloud, "surface preparation"); !s.ok()) return s.error();
+  if (cloud.size() > std::numeric_limits<uint32_t>::max()) {
+    return MakeError(ErrorCode::kInvalidArgument, "surface preparation: more than 2^32 points");
+  }
+
+  const std::vector<uint32_t> order = MortonOrder(cloud);  // work index -> cloud index
+  PointCloud work(cloud.origin());
+  work.positions().resize(cloud.size());
+  for (size_t j = 0; j < order.size(); ++j) work.positions()[j] = cloud.positions()[order[j]];
+  const KdTree tree(work.positions());
+
+  SurfacePreparation out;
+  auto scale = EstimateCloudScale(work, tree, {.max_samples = 20000, .threads = rg.threads}, progress.Sub(0.0, 0.05));
+  if (!scale.ok()) {
+    return MakeError(scale.error().code, "surface preparation: measuring spacing and noise: " + scale.error().message);
+  }
+  out.scale = *scale;
+
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<float> curvature;
+  auto lists = NormalsAndNeighbors(work, tree, options, normals, curvature, out.invalid_normals, progress.Sub(0.05, 0.85));
   if (!lists.ok()) return lists.error();
-  out.invalid_normals = invalid.load();
+  cloud.normals().resize(cloud.size());
+  cloud.curvature().resize(cloud.size());
+  for (size_t j = 0; j < order.size(); ++j) {
+    cloud.normals()[order[j]] = normals[j];
+    cloud.curvature()[order[j]] = curvature[j];
+  }
+
+  // Seeds in the order the cloud's own indices give (curvature, then index),
+  // so the regions do not depend on the working order.
+  std::vector<uint32_t> work_index(order.size());
+  for (size_t j = 0; j < order.size(); ++j) work_index[order[j]] = static_cast<uint32_t>(j);
+  std::vector<uint8_t> usable(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) usable[i] = cloud.normals()[i].allFinite();
+  std::vector<uint32_t> seeds = SeedOrder(cloud.curvature(), usable);
+  for (auto& s : seeds) s = work_index[s];
 
   RegionGrowingOptions resolved = rg;
   if (resolved.curvature_threshold == 0.0) resolved.curvature_threshold = CurvatureThresholdFromNoise(out.scale, rg.k);
-  auto regions = GrowRegionsFromNeighbors(cloud.normals(), cloud.curvature(), *lists, resolved, progress.Sub(0.85, 1.0));
+  auto regions = GrowRegionsFromSeeds(normals, curvature, *lists, seeds, resolved, progress.Sub(0.85, 1.0));
   if (!regions.ok()) return regions.error();
   out.regions = std::move(*regions);
+  ToCloudOrder(order, out.regions);
   return out;
 }
 

@@ -65,11 +65,10 @@ TEST(RegionGrowingInterop, SameRegionsAsPclRegionGrowing) {
   interop::QuietPcl();
   PointCloud cloud = ScannedRack(0.4, 3);
   ASSERT_GT(cloud.size(), 100000u);
-  const KdTree tree(cloud.positions());
   for (const double smoothness : {1.8, 4.0}) {
     SurfacePreparationOptions o;
     o.regions.smoothness_deg = smoothness;
-    auto ours = PrepareSurfaces(cloud, tree, o);
+    auto ours = PrepareSurfaces(cloud, o);
     ASSERT_TRUE(ours.ok()) << ours.error().ToString();
     const std::vector<int32_t> pcl = PclRegionLabels(cloud, o.regions, ours->regions.curvature_threshold);
     const RegionAgreement a = CompareRegionLabels(ours->regions.labels, pcl);
