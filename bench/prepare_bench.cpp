@@ -3,7 +3,7 @@
 // same k, smoothness, curvature threshold and minimum region size, on the
 // same points in the same order, in one run.
 //
-//   asbuilt-bench-prepare [--points 1000000,5000000] [--threads 2] [--morton]
+//   asbuilt-bench-prepare [--points 1000000,5000000] [--threads 2] [--morton] [--only-asbuilt]
 //
 // The cloud is a generated site (bench_scene.h: a georeferenced pipe rack
 // scanned by the TLS simulator, scan order). The curvature threshold is the
@@ -35,7 +35,7 @@ std::string Agreement(const RegionAgreement& a) {
                      a.identical_regions);
 }
 
-void Compare(PointCloud cloud, int threads, const char* order) {
+void Compare(PointCloud cloud, int threads, const char* order, bool only_asbuilt) {
   const double n = static_cast<double>(cloud.size());
   SurfacePreparationOptions options;  // k 50, 1.8 deg, threshold from the noise, min 50
   options.regions.threads = threads;
@@ -45,6 +45,11 @@ void Compare(PointCloud cloud, int threads, const char* order) {
   if (!ours.ok()) {
     fmt::print(stderr, "bench: PrepareSurfaces failed: {}\n", ours.error().ToString());
     std::exit(1);
+  }
+  if (only_asbuilt) {
+    fmt::print("\n{:.1f} M points, {} order, {} threads: AsBuilt PrepareSurfaces {:.2f} s, {} regions\n", n / 1e6,
+               order, threads, ours_s, ours->regions.regions.size());
+    return;
   }
   const RegionGrowingOptions& rg = options.regions;
   const double threshold = ours->regions.curvature_threshold;
@@ -81,20 +86,22 @@ int main(int argc, char** argv) {
   std::vector<size_t> sizes = {1'000'000, 5'000'000};
   int threads = 2;
   bool morton = false;
+  bool only_asbuilt = false;
   uint64_t seed = 1;
   app.add_option("--points", sizes, "cloud sizes")->delimiter(',');
   app.add_option("--threads", threads, "threads (AsBuilt and PCL's NormalEstimationOMP; RegionGrowing has one)");
   app.add_flag("--morton", morton, "also run on the Morton-sorted cloud");
   app.add_option("--seed", seed, "scene seed");
+  app.add_flag("--only-asbuilt", only_asbuilt, "time AsBuilt alone (no PCL run, no ratios)");
   CLI11_PARSE(app, argc, argv);
 
   fmt::print("# AsBuilt preparation benchmark\n\n{}\n", bench::BenchSceneDescription(true));
   for (const size_t points : sizes) {
     PointCloud cloud = bench::MakeBenchCloud(points, seed, /*georeferenced=*/true);
-    bench::Compare(cloud, threads, "file (scan)");
+    bench::Compare(cloud, threads, "file (scan)", only_asbuilt);
     if (morton) {
       if (!SortMorton(cloud).ok()) return 1;
-      bench::Compare(cloud, threads, "Morton-sorted");
+      bench::Compare(cloud, threads, "Morton-sorted", only_asbuilt);
     }
   }
   return 0;
