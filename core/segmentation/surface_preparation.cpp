@@ -61,7 +61,12 @@ Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& 
   return lists;
 }
 
-// Labels and regions of the Z-ordered copy, in the cloud's order.
+// Cloud index of work index j: order[j], or j when the work is the cloud.
+uint32_t CloudIndex(const std::vector<uint32_t>* order, size_t j) {
+  return order ? (*order)[j] : static_cast<uint32_t>(j);
+}
+
+// Labels and regions of the work order, in the cloud's order.
 void ToCloudOrder(const std::vector<uint32_t>& order, RegionGrowingResult& r) {
   std::vector<int32_t> labels(r.labels.size());
   for (size_t j = 0; j < order.size(); ++j) labels[order[j]] = r.labels[j];
@@ -72,24 +77,23 @@ void ToCloudOrder(const std::vector<uint32_t>& order, RegionGrowingResult& r) {
   }
 }
 
-}  // namespace
-
-Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePreparationOptions& options,
-                                           const Progress& progress) {
-  const RegionGrowingOptions& rg = options.regions;
-  if (Status s = ValidateRegionGrowingOptions(rg); !s.ok()) return s.error();
+Status CheckInput(const PointCloud& cloud, const SurfacePreparationOptions& options) {
+  if (Status s = ValidateRegionGrowingOptions(options.regions); !s.ok()) return s;
   if (cloud.empty()) return MakeError(ErrorCode::kInvalidData, "surface preparation: the cloud is empty");
-  if (Status s = RequireFinitePositions(cloud, "surface preparation"); !s.ok()) return s.error();
+  if (Status s = RequireFinitePositions(cloud, "surface preparation"); !s.ok()) return s;
   if (cloud.size() > std::numeric_limits<uint32_t>::max()) {
     return MakeError(ErrorCode::kInvalidArgument, "surface preparation: more than 2^32 points");
   }
+  return Status::Ok();
+}
 
-  const std::vector<uint32_t> order = MortonOrder(cloud);  // work index -> cloud index
-  PointCloud work(cloud.origin());
-  work.positions().resize(cloud.size());
-  for (size_t j = 0; j < order.size(); ++j) work.positions()[j] = cloud.positions()[order[j]];
-  const KdTree tree(work.positions());
-
+// The preparation on `work` (the cloud itself when order is null, else its
+// points in that order) with `tree` built on work's positions; results go to
+// the cloud in its own order.
+Result<SurfacePreparation> Prepare(PointCloud& cloud, const PointCloud& work, const KdTree& tree,
+                                   const std::vector<uint32_t>* order, const SurfacePreparationOptions& options,
+                                   const Progress& progress) {
+  const RegionGrowingOptions& rg = options.regions;
   SurfacePreparation out;
   auto scale = EstimateCloudScale(work, tree, {.max_samples = 20000, .threads = rg.threads}, progress.Sub(0.0, 0.05));
   if (!scale.ok()) {
@@ -101,29 +105,54 @@ Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePrepa
   std::vector<float> curvature;
   auto lists = NormalsAndNeighbors(work, tree, options, normals, curvature, out.invalid_normals, progress.Sub(0.05, 0.85));
   if (!lists.ok()) return lists.error();
-  cloud.normals().resize(cloud.size());
-  cloud.curvature().resize(cloud.size());
-  for (size_t j = 0; j < order.size(); ++j) {
-    cloud.normals()[order[j]] = normals[j];
-    cloud.curvature()[order[j]] = curvature[j];
+  const size_t n = cloud.size();
+  cloud.normals().resize(n);
+  cloud.curvature().resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    cloud.normals()[CloudIndex(order, j)] = normals[j];
+    cloud.curvature()[CloudIndex(order, j)] = curvature[j];
   }
 
   // Seeds in the order the cloud's own indices give (curvature, then index),
   // so the regions do not depend on the working order.
-  std::vector<uint32_t> work_index(order.size());
-  for (size_t j = 0; j < order.size(); ++j) work_index[order[j]] = static_cast<uint32_t>(j);
-  std::vector<uint8_t> usable(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i) usable[i] = cloud.normals()[i].allFinite();
+  std::vector<uint8_t> usable(n);
+  for (size_t i = 0; i < n; ++i) usable[i] = cloud.normals()[i].allFinite();
   std::vector<uint32_t> seeds = SeedOrder(cloud.curvature(), usable);
-  for (auto& s : seeds) s = work_index[s];
+  if (order) {
+    std::vector<uint32_t> work_index(n);
+    for (size_t j = 0; j < n; ++j) work_index[(*order)[j]] = static_cast<uint32_t>(j);
+    for (auto& seed : seeds) seed = work_index[seed];
+  }
 
   RegionGrowingOptions resolved = rg;
   if (resolved.curvature_threshold == 0.0) resolved.curvature_threshold = CurvatureThresholdFromNoise(out.scale, rg.k);
   auto regions = GrowRegionsFromSeeds(normals, curvature, *lists, seeds, resolved, progress.Sub(0.85, 1.0));
   if (!regions.ok()) return regions.error();
   out.regions = std::move(*regions);
-  ToCloudOrder(order, out.regions);
+  if (order) ToCloudOrder(*order, out.regions);
   return out;
+}
+
+}  // namespace
+
+Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePreparationOptions& options,
+                                           const Progress& progress) {
+  if (Status s = CheckInput(cloud, options); !s.ok()) return s.error();
+  const std::vector<uint32_t> order = MortonOrder(cloud);  // work index -> cloud index
+  PointCloud work(cloud.origin());
+  work.positions().resize(cloud.size());
+  for (size_t j = 0; j < order.size(); ++j) work.positions()[j] = cloud.positions()[order[j]];
+  const KdTree tree(work.positions());
+  return Prepare(cloud, work, tree, &order, options, progress);
+}
+
+Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const KdTree& tree, const SurfacePreparationOptions& options,
+                                           const Progress& progress) {
+  if (Status s = CheckInput(cloud, options); !s.ok()) return s.error();
+  if (tree.size() != cloud.size()) {
+    return MakeError(ErrorCode::kInvalidArgument, "surface preparation: the k-d tree was built on another cloud");
+  }
+  return Prepare(cloud, cloud, tree, nullptr, options, progress);
 }
 
 }  // namespace asbuilt

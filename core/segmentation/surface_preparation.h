@@ -12,6 +12,7 @@
 #include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/geometry/cloud_statistics.h"
+#include "core/geometry/kdtree.h"
 #include "core/segmentation/region_growing.h"
 
 namespace asbuilt {
@@ -30,15 +31,21 @@ struct SurfacePreparation {
 };
 
 // Fills cloud.normals() and cloud.curvature() (replacing any) and grows the
-// regions; labels and region indices refer to the cloud's own order. The
-// work runs on a Z-order (Morton) copy of the positions with its own k-d
-// tree: on 5M points in scan order that made it 3x faster (the neighbours of
-// a point lie close in memory), and the result is the same as in the
-// cloud's order (seeds keep their order by curvature, then original index).
-// Errors: kInvalidArgument for a bad option, kInvalidData for an empty
-// cloud or non-finite positions, kDegenerate for fewer than 20 points (the
-// noise cannot be measured), kCancelled.
+// regions; labels and region indices refer to the cloud's own order. This
+// overload works on a Z-order (Morton) copy of the positions with its own
+// k-d tree, so that a point's neighbours lie close in memory (measured on
+// 5M scan-order points under load: 31 s -> 21 s); the result is the same as
+// in the cloud's order (seeds keep their order by curvature, then original
+// index). Errors: kInvalidArgument for a bad option, kInvalidData for an
+// empty cloud or non-finite positions, kDegenerate for fewer than 20 points
+// (the noise cannot be measured), kCancelled.
 Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePreparationOptions& options = {},
+                                           const Progress& progress = {});
+// The same in the cloud's own order with the caller's `tree` (built on
+// cloud.positions(); kInvalidArgument otherwise): for clouds already stored
+// Morton-sorted, which gain nothing from a copy.
+Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const KdTree& tree,
+                                           const SurfacePreparationOptions& options = {},
                                            const Progress& progress = {});
 
 }  // namespace asbuilt

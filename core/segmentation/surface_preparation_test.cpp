@@ -48,6 +48,15 @@ TEST(SurfacePreparation, SameAsNormalsThenRegionGrowingInTheCloudsOrder) {
   EXPECT_EQ(direct->labels, prep->regions.labels);
   EXPECT_EQ(direct->regions, prep->regions.regions);
   EXPECT_GE(prep->regions.regions.size(), 3u);
+
+  // The overload with the caller's tree works in the cloud's order: same result.
+  PointCloud again = reference;
+  auto in_place = PrepareSurfaces(again, tree);
+  ASSERT_TRUE(in_place.ok()) << in_place.error().ToString();
+  EXPECT_EQ(in_place->regions.labels, prep->regions.labels);
+  const PointCloud other = testing::PlaneGrid(5, 5, 0.01, 0.0, 1);
+  const KdTree other_tree(other.positions());
+  EXPECT_EQ(PrepareSurfaces(again, other_tree).error().code, ErrorCode::kInvalidArgument);
   EXPECT_GT(prep->scale.noise, 0.0005);
   EXPECT_LT(prep->scale.noise, 0.004);  // 2 mm range noise
 }
