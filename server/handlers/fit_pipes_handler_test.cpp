@@ -71,7 +71,19 @@ void AddPick(v1::SeedGroup* group, const Eigen::Vector3d& p) {
   point->set_z(p.z());
 }
 
-class FitPipesHandlerTest : public testing::HandlerTest {};
+class FitPipesHandlerTest : public testing::HandlerTest {
+ protected:
+  // A second job on the same dataset (its first seed group only) reuses the
+  // preparation the first one cached.
+  void ExpectSecondJobReusesThePreparation(const v1::SubmitJobRequest& request) {
+    v1::SubmitJobRequest again = request;
+    again.mutable_seeds()->DeleteSubrange(1, again.seeds_size() - 1);
+    const std::string second = QueueJob(again, "", "fit_pipes");
+    FitPipesHandler handler;
+    ASSERT_TRUE(RunJob(handler, second).ok());
+    EXPECT_TRUE(HasMessage(second, "preparation reused"));
+  }
+};
 
 // Two pipes in the open (seen from one side, 1 mm noise, 5 % outliers) and a
 // wall, at a georeferenced origin: the job's whole path, from picks to the
@@ -166,13 +178,7 @@ TEST_F(FitPipesHandlerTest, PicksOnOpenPipesGiveTheirSizesAndArtifactsAndTheWall
   }
   EXPECT_EQ(segments, 2u);
   EXPECT_TRUE(HasMessage(job, "prepared"));
-
-  // The second job on the same dataset reuses the preparation.
-  v1::SubmitJobRequest again = request;
-  again.mutable_seeds()->DeleteSubrange(1, again.seeds_size() - 1);
-  const std::string second = QueueJob(again, "", "fit_pipes");
-  ASSERT_TRUE(RunJob(handler, second).ok());
-  EXPECT_TRUE(HasMessage(second, "preparation reused"));
+  ExpectSecondJobReusesThePreparation(request);
 }
 
 // Disabled: on a scanned rack (pipes side by side on beams, seen from below
@@ -259,13 +265,7 @@ TEST_F(FitPipesHandlerTest, DISABLED_PicksOnARackGiveEachPipeItsSizeAndAxisAndTh
   ASSERT_TRUE(contents.ok()) << contents.error().ToString();
   EXPECT_GE(contents->shapes.size(), expected.size());
   EXPECT_TRUE(HasMessage(job, "prepared"));
-
-  // The second job on the same scan reuses the preparation.
-  v1::SubmitJobRequest again = request;
-  again.mutable_seeds()->DeleteSubrange(1, again.seeds_size() - 1);
-  const std::string second = QueueJob(again, "", "fit_pipes");
-  ASSERT_TRUE(RunJob(handler, second).ok());
-  EXPECT_TRUE(HasMessage(second, "preparation reused"));
+  ExpectSecondJobReusesThePreparation(request);
 }
 
 TEST_F(FitPipesHandlerTest, AutomaticModeIsRefusedWithAReasonUntilItLands) {
