@@ -102,14 +102,14 @@ Result<PreparedCloud> PrepareForFitting(jobs::JobContext& context, const Resolve
   prepared.cache_key = key;
   prepared.duplicates_removed = duplicates->removed;
   prepared.cloud = duplicates->removed > 0 ? read->Gather(duplicates->kept) : std::move(*read);
-  KdTree tree(prepared.cloud.positions());
   SurfacePreparationOptions surface;
   surface.regions.k = options.k;
   surface.regions.smoothness_deg = options.smoothness_deg;
   surface.regions.curvature_threshold = options.curvature_threshold;
   surface.regions.min_region_size = options.min_region_size;
   surface.regions.threads = options.threads;
-  auto surfaces = PrepareSurfaces(prepared.cloud, tree, surface, progress.Sub(0.3, 0.9));
+  // Without a tree of ours: it works on a Z-ordered copy (faster on scan-order clouds, same result).
+  auto surfaces = PrepareSurfaces(prepared.cloud, surface, progress.Sub(0.3, 0.9));
   if (!surfaces.ok()) return MakeError(surfaces.error().code, DescribeInput(input) + ": " + surfaces.error().message);
   prepared.cloud.labels() = std::move(surfaces->regions.labels);
   if (!progress.Update("cache", 0.9)) return MakeError(ErrorCode::kCancelled, "cancelled");
