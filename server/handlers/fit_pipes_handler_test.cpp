@@ -73,6 +73,18 @@ void AddPick(v1::SeedGroup* group, const Eigen::Vector3d& p) {
 
 class FitPipesHandlerTest : public testing::HandlerTest {
  protected:
+  // Runs the job to success and parses its report.json.
+  void RunAndReadReport(const v1::SubmitJobRequest& request, std::string* job, json* report) {
+    *job = QueueJob(request, "", "fit_pipes");
+    FitPipesHandler handler;
+    const Status st = RunJob(handler, *job);
+    ASSERT_TRUE(st.ok()) << st.error().ToString();
+    auto artifact = Artifact(*job, "report.json");
+    ASSERT_TRUE(artifact.has_value());
+    *report = json::parse(BlobBytes(artifact->sha256));
+    EXPECT_EQ(report->at("units"), "m");
+  }
+
   // A second job on the same dataset (its first seed group only) reuses the
   // preparation the first one cached.
   void ExpectSecondJobReusesThePreparation(const v1::SubmitJobRequest& request) {
@@ -132,15 +144,9 @@ TEST_F(FitPipesHandlerTest, PicksOnOpenPipesGiveTheirSizesAndArtifactsAndTheWall
   v1::SeedGroup* on_wall = request.add_seeds();
   on_wall->set_object_id("WALL");
   AddPick(on_wall, cloud.origin() + Eigen::Vector3d(1.2, -1.5, 1.1));
-  const std::string job = QueueJob(request, "", "fit_pipes");
-  FitPipesHandler handler;
-  const Status st = RunJob(handler, job);
-  ASSERT_TRUE(st.ok()) << st.error().ToString();
-
-  auto report_artifact = Artifact(job, "report.json");
-  ASSERT_TRUE(report_artifact.has_value());
-  const json report = json::parse(BlobBytes(report_artifact->sha256));
-  EXPECT_EQ(report.at("units"), "m");
+  std::string job;
+  json report;
+  ASSERT_NO_FATAL_FAILURE(RunAndReadReport(request, &job, &report));
   ASSERT_EQ(report.at("pipes").size(), 3u);
   for (size_t i = 0; i < truths.size(); ++i) {
     const json& pipe = report.at("pipes")[i];
@@ -221,15 +227,9 @@ TEST_F(FitPipesHandlerTest, DISABLED_PicksOnARackGiveEachPipeItsSizeAndAxisAndTh
     AddPick(group, *p);
     break;
   }
-  const std::string job = QueueJob(request, "", "fit_pipes");
-  FitPipesHandler handler;
-  const Status st = RunJob(handler, job);
-  ASSERT_TRUE(st.ok()) << st.error().ToString();
-
-  auto report_artifact = Artifact(job, "report.json");
-  ASSERT_TRUE(report_artifact.has_value());
-  const json report = json::parse(BlobBytes(report_artifact->sha256));
-  EXPECT_EQ(report.at("units"), "m");
+  std::string job;
+  json report;
+  ASSERT_NO_FATAL_FAILURE(RunAndReadReport(request, &job, &report));
   int confident = 0;
   for (const auto& pipe : report.at("pipes")) {
     const std::string id = pipe.at("id");
