@@ -1,0 +1,243 @@
+// Per-pick latency of the fit_pipes job after its preparation (issue 4:
+// "well under 100 ms, so a click feels instant"), on a large generated site.
+//
+//   asbuilt-bench-pick-latency [--points 20000000] [--length 60] [--pipes 8] [--threads 2]
+//
+// The site: a long georeferenced pipe rack (two levels, two walls, floor
+// clutter) scanned by the TLS simulator from stations along it, towards the
+// rack, at the angular step that gives --points points. It is prepared once
+// the way the job prepares a dataset (bench/fit_pipes_chain.h: near-duplicate
+// filter, PrepareSurfaces, k-d tree, EstimateCloudScale), then users click on
+// the truth pipes, on the side facing the scanner, along each pipe, and the
+// job's per-object chain runs on each click alone (one-pick objects) and on
+// consecutive pairs (two-pick objects): FitPick per pick, FitMultiPickPipe in
+// the region, SnapToCatalog, TrimCylinder.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/fit_pipes_chain.h"
+#include "bench/truth_picks.h"
+#include "core/synth/pipe_rack_scene.h"
+#include "core/synth/station_layout.h"
+#include "core/synth/tls_scanner.h"
+
+namespace asbuilt::bench {
+namespace {
+
+struct SiteOptions {
+  size_t points = 20'000'000;
+  double length_m = 60.0;
+  int pipes = 8;
+  uint64_t seed = 7;
+};
+
+struct Site {
+  PointCloud cloud;  // xyz + intensity, scan order
+  std::vector<TruthPipe> pipes;
+  int stations = 0;
+  double step_deg = 0.0;
+  double scan_s = 0.0;
+};
+
+[[noreturn]] void Fail(const char* what, const Error& e) {
+  fmt::print(stderr, "bench: {} failed: {}\n", what, e.ToString());
+  std::exit(1);
+}
+
+// Clicks along each pipe every ~15 % of its length, facing the scanner.
+ClickOptions AlongThePipes() {
+  ClickOptions o;
+  o.fractions = {0.2, 0.35, 0.5, 0.65, 0.8};
+  o.max_clicks = 4;
+  o.min_length_m = 1.0;
+  return o;
+}
+
+Site MakeSite(const SiteOptions& options) {
+  synth::PipeRackOptions rack;
+  rack.origin = Eigen::Vector3d(500000.0, 4000000.0, 100.0);
+  rack.length_m = options.length_m;
+  rack.pipes = options.pipes;
+  rack.levels = 2;
+  rack.walls = 2;
+  rack.clutter = std::clamp(static_cast<int>(options.length_m / 4), 3, 50);
+  auto scene = synth::BuildPipeRack(rack, options.seed);
+  if (!scene.ok()) Fail("BuildPipeRack", scene.error());
+  synth::TlsOptions tls;
+  tls.stations = synth::SuggestStations(*scene, std::max(2, static_cast<int>(options.length_m / 8)));
+  // Towards the rack (it and the wall lie at +y of the stations).
+  tls.horizontal_min_deg = 0.0;
+  tls.horizontal_max_deg = 180.0;
+  tls.vertical_min_deg = -15.0;
+  tls.vertical_max_deg = 60.0;
+  tls.range_noise_sigma_m = 0.002;
+  // Returns grow as 1/step^2: probe at a coarse step, then aim 3 % over.
+  tls.horizontal_step_deg = tls.vertical_step_deg = 0.5;
+  auto probe = synth::ScanTls(*scene, tls, options.seed);
+  if (!probe.ok()) Fail("ScanTls", probe.error());
+  const double ratio = static_cast<double>(options.points) * 1.03 / static_cast<double>(probe->cloud.size());
+  tls.horizontal_step_deg = tls.vertical_step_deg = 0.5 / std::sqrt(std::max(ratio, 1e-6));
+  const auto start = std::chrono::steady_clock::now();
+  auto scan = synth::ScanTls(*scene, tls, options.seed);
+  if (!scan.ok()) Fail("ScanTls", scan.error());
+  Site site;
+  site.scan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  site.stations = static_cast<int>(tls.stations.size());
+  site.step_deg = tls.horizontal_step_deg;
+  const synth::SceneTruth truth = synth::TruthFor(*scene, *scan);
+  site.pipes = ClicksOnTruthPipes(scan->cloud, truth, tls.stations, AlongThePipes());
+  site.cloud = std::move(scan->cloud);
+  // What a scanner export carries: xyz + intensity.
+  site.cloud.labels().clear();
+  site.cloud.object_ids().clear();
+  site.cloud.normals().clear();
+  site.cloud.colors().clear();
+  site.cloud.extra_fields().clear();
+  return site;
+}
+
+// VmRSS / VmHWM of this process, MiB.
+double ProcStatusMiB(const std::string& key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind(key + ":", 0) == 0) return std::strtod(line.c_str() + key.size() + 1, nullptr) / 1024.0;
+  }
+  return NAN;
+}
+
+// One object's timings; `confident` when its verdict is "pipe".
+struct Sample {
+  double total_ms, picks_ms, multi_ms, snap_ms, trim_ms;
+  bool confident;
+};
+
+struct Latencies {
+  std::vector<Sample> samples;
+  std::map<std::string, int> verdicts;
+
+  void Add(const ObjectFit& fit) {
+    samples.push_back({fit.total_s() * 1e3, fit.picks_s * 1e3, fit.multi_s * 1e3, fit.snap_s * 1e3,
+                       fit.trim_s * 1e3, fit.verdict.confident});
+    // A reason's first clause: "refused: too few points (12)" -> "refused: too few points".
+    std::string key = fit.verdict.confident ? "pipe" : fit.verdict.reason;
+    key = key.substr(0, key.find_first_of("(0123456789"));
+    while (!key.empty() && (key.back() == ' ' || key.back() == ':')) key.pop_back();
+    ++verdicts[key];
+  }
+
+  std::vector<double> Of(double Sample::*field, bool confident_only) const {
+    std::vector<double> v;
+    for (const auto& s : samples) {
+      if (!confident_only || s.confident) v.push_back(s.*field);
+    }
+    return v;
+  }
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
+}
+
+std::string Row(const char* what, const std::vector<double>& ms) {
+  return fmt::format("| {} | {:.1f} | {:.1f} | {:.1f} |\n", what, Quantile(ms, 0.5), Quantile(ms, 0.9),
+                     Quantile(ms, 1.0));
+}
+
+void PrintLatencies(const char* title, const Latencies& l) {
+  const auto all = l.Of(&Sample::total_ms, false);
+  const auto pipes = l.Of(&Sample::total_ms, true);
+  const auto under = std::count_if(all.begin(), all.end(), [](double ms) { return ms < 100.0; });
+  fmt::print("\n### {}: {} objects ({} confident pipes), {} under 100 ms\n\n", title, all.size(), pipes.size(),
+             under);
+  fmt::print("| ms | median | p90 | max |\n|---|---|---|---|\n");
+  fmt::print("{}", Row("whole object (FitPick .. TrimCylinder), every verdict", all));
+  fmt::print("{}", Row("whole object, confident pipes", pipes));
+  fmt::print("{}", Row("- FitPick (all picks), confident pipes", l.Of(&Sample::picks_ms, true)));
+  fmt::print("{}", Row("- region + FitMultiPickPipe, confident pipes", l.Of(&Sample::multi_ms, true)));
+  fmt::print("{}", Row("- SnapToCatalog, confident pipes", l.Of(&Sample::snap_ms, true)));
+  fmt::print("{}", Row("- TrimCylinder, confident pipes", l.Of(&Sample::trim_ms, true)));
+  fmt::print("\nverdicts:");
+  for (const auto& [verdict, n] : l.verdicts) fmt::print(" {} x \"{}\";", n, verdict);
+  fmt::print("\n");
+}
+
+void Run(const SiteOptions& options, int threads, size_t max_objects) {
+  fmt::print("# AsBuilt pick latency benchmark\n\n");
+  Site site = MakeSite(options);
+  size_t clicks = 0;
+  for (const auto& p : site.pipes) clicks += p.clicks.size();
+  fmt::print("site: synth pipe rack, {} m, {} pipes on the first level, 2 levels, 2 walls, at 500000,4000000,100; "
+             "TLS from {} stations towards the rack at {:.3f} deg, 2 mm range noise; {} points (scanned in {:.0f} s); "
+             "{} truth pipes NPS 1/2..24 clicked, {} clicks\n",
+             options.length_m, options.pipes, site.stations, site.step_deg, site.cloud.size(), site.scan_s,
+             site.pipes.size(), clicks);
+  const double rss_input = ProcStatusMiB("VmRSS");
+  const size_t input_points = site.cloud.size();
+  const PreparedSite prepared = PrepareLikeFitPipes(std::move(site.cloud), threads);
+  const double rss_prepared = ProcStatusMiB("VmRSS");
+
+  fmt::print("\n## Preparation ({} threads), once per dataset\n\n", threads);
+  fmt::print("| stage | seconds |\n|---|---|\n");
+  fmt::print("| near-duplicate filter ({} removed) | {:.2f} |\n", prepared.duplicates_removed, prepared.duplicates_s);
+  fmt::print("| PrepareSurfaces (normals k 30, regions 3 deg: {} regions) | {:.2f} |\n", prepared.regions.size(),
+             prepared.surfaces_s);
+  fmt::print("| KdTree | {:.2f} |\n", prepared.tree_s);
+  fmt::print("| EstimateCloudScale (spacing {:.1f} mm, noise {:.2f} mm) | {:.2f} |\n", prepared.scale.spacing * 1e3,
+             prepared.scale.noise * 1e3, prepared.scale_s);
+  fmt::print("| total | {:.2f} |\n", prepared.total_s());
+  fmt::print("\nmemory: RSS {:.0f} MiB with the {:.1f} M input points, {:.0f} MiB after preparation "
+             "({:.0f} bytes/point: cloud with normals, curvature, labels, k-d tree, regions); peak {:.0f} MiB "
+             "(scene generation included)\n",
+             rss_input, input_points / 1e6, rss_prepared, rss_prepared * 1048576.0 / prepared.cloud.size(),
+             ProcStatusMiB("VmHWM"));
+
+  Latencies one, two;
+  size_t objects = 0;
+  for (const auto& pipe : site.pipes) {
+    for (size_t c = 0; c < pipe.clicks.size() && objects < max_objects; ++c, ++objects) {
+      one.Add(FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 1)));
+    }
+    for (size_t c = 0; c + 1 < pipe.clicks.size() && objects < max_objects; c += 2, ++objects) {
+      two.Add(FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 2)));
+    }
+  }
+  fmt::print("\n## Per-object latency after preparation (one thread, the job's chain)\n");
+  PrintLatencies("one pick per object", one);
+  PrintLatencies("two picks per object", two);
+  const double one_ms = Quantile(one.Of(&Sample::total_ms, true), 0.5);
+  const double two_ms = Quantile(two.Of(&Sample::total_ms, true), 0.5);
+  fmt::print("\ngoal (issue 4): well under 100 ms per pick. Median of a confident pipe: one pick {:.1f} ms "
+             "({:.1f}x under the goal), two picks {:.1f} ms ({:.1f}x)\n",
+             one_ms, 100.0 / one_ms, two_ms, 100.0 / two_ms);
+}
+
+}  // namespace
+}  // namespace asbuilt::bench
+
+int main(int argc, char** argv) {
+  CLI::App app{"AsBuilt per-pick latency (fit_pipes chain) on a large generated site"};
+  asbuilt::bench::SiteOptions site;
+  int threads = 2;
+  size_t max_objects = 400;
+  app.add_option("--points", site.points, "points of the scanned site");
+  app.add_option("--length", site.length_m, "rack length (m), [3, 200]");
+  app.add_option("--pipes", site.pipes, "pipes on the first level, [1, 16]");
+  app.add_option("--seed", site.seed, "scene and scan seed");
+  app.add_option("--threads", threads, "threads of the preparation (picks run on one)");
+  app.add_option("--max-objects", max_objects, "at most this many objects are fitted");
+  CLI11_PARSE(app, argc, argv);
+  asbuilt::bench::Run(site, threads, max_objects);
+  return 0;
+}
