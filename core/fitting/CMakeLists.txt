@@ -5,4 +5,4 @@ find_package(Ceres REQUIRED)
 asbuilt_module(fitting
   DEPS asbuilt::common asbuilt::cloud asbuilt::geometry asbuilt::catalog
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json
-  TEST_DEPS asbuilt::synth)
+  TEST_DEPS asbuilt::synth asbuilt::segmentation)
