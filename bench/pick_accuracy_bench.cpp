@@ -21,7 +21,9 @@
 //         SAC_RANSAC, normal distance weight 0.1, 10000 iterations, distance
 //         threshold 3 x the measured noise, radius limits of the sizes taken
 //         (bench/reference_pcl_cylinder.cpp).
-// Errors are against the synth truth. Ratios > 1 mean ours is better.
+// Errors are against the synth truth; the region columns say how much of
+// the pipe the picked region holds and how much of it is the pipe (synth
+// object ids). Ratios > 1 mean ours is better.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -77,8 +79,8 @@ Scan ScanRack(uint64_t seed, double step_deg) {
   Scan out;
   out.pipes = ClicksOnTruthPipes(scan->cloud, synth::TruthFor(*scene, *scan), tls.stations, ClickOptions{});
   out.cloud = std::move(scan->cloud);
+  // Object ids stay (FitPick ignores them): they measure the picked region.
   out.cloud.labels().clear();
-  out.cloud.object_ids().clear();
   out.cloud.normals().clear();
   out.cloud.extra_fields().clear();
   return out;
@@ -133,6 +135,8 @@ struct Row {
   uint64_t seed = 0;
   std::string pipe, nominal, verdict;
   size_t region_points = 0;
+  double coverage = 0.0;  // of the pipe's scanned points, the fraction in the region
+  double purity = 0.0;    // of the region's points, the fraction on the pipe
   Outcome ours, pcl;
 };
 
@@ -161,6 +165,11 @@ Row FitBoth(uint64_t seed, const PreparedSite& site, const TruthPipe& truth, con
   row.ours.ms = (ours.picks_s + ours.multi_s) * 1e3;
   const std::vector<uint32_t> region = ours.region.empty() ? RegionAtClicks(site, truth.clicks) : ours.region;
   row.region_points = region.size();
+  size_t own = 0, own_in_region = 0;
+  for (int32_t id : site.cloud.object_ids()) own += id == truth.object_id ? 1 : 0;
+  for (uint32_t i : region) own_in_region += site.cloud.object_ids()[i] == truth.object_id ? 1 : 0;
+  row.coverage = own > 0 ? static_cast<double>(own_in_region) / static_cast<double>(own) : 0.0;
+  row.purity = region.empty() ? 0.0 : static_cast<double>(own_in_region) / static_cast<double>(region.size());
   std::vector<Eigen::Vector3f> points;
   points.reserve(region.size());
   for (uint32_t i : region) points.push_back(site.cloud.positions()[i]);
@@ -177,8 +186,8 @@ std::string Cell(const Outcome& o, double Outcome::*field, int precision) {
 void PrintRow(const Row& r) {
   // The reason without its numbers: "refused: section is not a circle".
   const std::string verdict = r.verdict.substr(0, r.verdict.find(" ("));
-  fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | {:.0f} |\n", r.seed, r.pipe, r.nominal,
-             r.region_points, verdict, Cell(r.ours, &Outcome::radius_mm, 2), Cell(r.ours, &Outcome::axis_deg, 3),
+  fmt::print("| {} | {} | {} | {} | {:.0f} | {:.0f} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | {:.0f} |\n", r.seed,
+             r.pipe, r.nominal, r.region_points, 100 * r.coverage, 100 * r.purity, verdict, Cell(r.ours, &Outcome::radius_mm, 2), Cell(r.ours, &Outcome::axis_deg, 3),
              Cell(r.ours, &Outcome::offset_mm, 1), r.ours.ms, Cell(r.pcl, &Outcome::radius_mm, 2),
              Cell(r.pcl, &Outcome::axis_deg, 3), Cell(r.pcl, &Outcome::offset_mm, 1), r.pcl.ms);
 }
@@ -246,10 +255,15 @@ void Run(const std::vector<uint64_t>& seeds, double step_deg, int threads) {
     for (const auto& pipe : pipes) rows.push_back(FitBoth(seed, site, pipe, pcl_options));
   }
   fmt::print("\n## Per pipe (errors against the truth; '-' = no cylinder)\n\n");
-  fmt::print("| seed | pipe | size | region points | AsBuilt verdict | AsBuilt radius mm | AsBuilt axis deg | "
+  fmt::print("| seed | pipe | size | region points | % of the pipe in it | % of it on the pipe | AsBuilt verdict | AsBuilt radius mm | AsBuilt axis deg | "
              "AsBuilt axis offset mm | AsBuilt ms | PCL radius mm | PCL axis deg | PCL axis offset mm | PCL ms |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows) PrintRow(r);
+  std::vector<double> coverage;
+  for (const auto& r : rows) coverage.push_back(100 * r.coverage);
+  fmt::print("\npicked regions: median {:.0f} % of the pipe's scanned points (the job's coarse regions, 3 deg "
+             "smoothness, k 30)\n",
+             Quantile(coverage, 0.5));
   fmt::print("\n## Summary\n");
   PrintSummary("all clicked pipes (errors over the pipes each method fitted, time over all)", rows, false);
   PrintSummary("pipes both methods fitted (same set)", rows, true);
