@@ -119,20 +119,23 @@ double ProcStatusMiB(const std::string& key) {
 struct Sample {
   double total_ms, picks_ms, multi_ms, snap_ms, trim_ms;
   bool confident;
+  std::string what;  // pipe, size, verdict, region and inlier counts
 };
 
 struct Latencies {
   std::vector<Sample> samples;
   std::map<std::string, int> verdicts;
 
-  void Add(const ObjectFit& fit) {
-    samples.push_back({fit.total_s() * 1e3, fit.picks_s * 1e3, fit.multi_s * 1e3, fit.snap_s * 1e3,
-                       fit.trim_s * 1e3, fit.verdict.confident});
+  void Add(const TruthPipe& pipe, const ObjectFit& fit) {
     // A reason's first clause: "refused: too few points (12)" -> "refused: too few points".
     std::string key = fit.verdict.confident ? "pipe" : fit.verdict.reason;
     key = key.substr(0, key.find_first_of("(0123456789"));
     while (!key.empty() && (key.back() == ' ' || key.back() == ':')) key.pop_back();
     ++verdicts[key];
+    const std::string what = fmt::format("| {} | {} | {} | {} | {} |", pipe.name, pipe.nominal, key, fit.region.size(),
+                                         fit.has_fit ? fit.fit.inliers.size() : 0);
+    samples.push_back({fit.total_s() * 1e3, fit.picks_s * 1e3, fit.multi_s * 1e3, fit.snap_s * 1e3,
+                       fit.trim_s * 1e3, fit.verdict.confident, what});
   }
 
   std::vector<double> Of(double Sample::*field, bool confident_only) const {
@@ -170,7 +173,19 @@ void PrintLatencies(const char* title, const Latencies& l) {
   fmt::print("{}", Row("- TrimCylinder, confident pipes", l.Of(&Sample::trim_ms, true)));
   fmt::print("\nverdicts:");
   for (const auto& [verdict, n] : l.verdicts) fmt::print(" {} x \"{}\";", n, verdict);
-  fmt::print("\n");
+  fmt::print("\n\nslowest objects:\n\n| pipe | size | verdict | region points | inliers | ms | FitPick ms | "
+             "FitMultiPickPipe ms | TrimCylinder ms |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<Sample> slowest = l.samples;
+  std::sort(slowest.begin(), slowest.end(), [](const Sample& a, const Sample& b) { return a.total_ms > b.total_ms; });
+  slowest.resize(std::min<size_t>(slowest.size(), 6));
+  for (const auto& s : slowest) {
+    fmt::print("{} {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", s.what, s.total_ms, s.picks_ms, s.multi_ms, s.trim_ms);
+  }
+}
+
+std::string AgainstGoal(double ms) {
+  if (!(ms > 0.0)) return "no confident pipe";
+  return ms < 100.0 ? fmt::format("{:.1f}x under 100 ms", 100.0 / ms) : fmt::format("{:.1f}x over 100 ms", ms / 100.0);
 }
 
 void Run(const SiteOptions& options, int threads, size_t max_objects) {
@@ -207,10 +222,10 @@ void Run(const SiteOptions& options, int threads, size_t max_objects) {
   size_t objects = 0;
   for (const auto& pipe : site.pipes) {
     for (size_t c = 0; c < pipe.clicks.size() && objects < max_objects; ++c, ++objects) {
-      one.Add(FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 1)));
+      one.Add(pipe, FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 1)));
     }
     for (size_t c = 0; c + 1 < pipe.clicks.size() && objects < max_objects; c += 2, ++objects) {
-      two.Add(FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 2)));
+      two.Add(pipe, FitObjectLikeFitPipes(prepared, std::span(&pipe.clicks[c], 2)));
     }
   }
   fmt::print("\n## Per-object latency after preparation (one thread, the job's chain)\n");
@@ -218,9 +233,9 @@ void Run(const SiteOptions& options, int threads, size_t max_objects) {
   PrintLatencies("two picks per object", two);
   const double one_ms = Quantile(one.Of(&Sample::total_ms, true), 0.5);
   const double two_ms = Quantile(two.Of(&Sample::total_ms, true), 0.5);
-  fmt::print("\ngoal (issue 4): well under 100 ms per pick. Median of a confident pipe: one pick {:.1f} ms "
-             "({:.1f}x under the goal), two picks {:.1f} ms ({:.1f}x)\n",
-             one_ms, 100.0 / one_ms, two_ms, 100.0 / two_ms);
+  fmt::print("\ngoal (issue 4): well under 100 ms per pick. Median of a confident pipe: one pick {:.1f} ms ({}), "
+             "two picks {:.1f} ms ({})\n",
+             one_ms, AgainstGoal(one_ms), two_ms, AgainstGoal(two_ms));
 }
 
 }  // namespace
