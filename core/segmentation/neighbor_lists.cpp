@@ -1,11 +1,279 @@
 #include "core/segmentation/neighbor_lists.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 #include "core/common/parallel_for.h"
+#include "core/segmentation/spatial_blocks.h"
 
 namespace asbuilt {
+
+namespace {
+
+// Points a block: a block's candidate set grows with its extent, the cost
+// of its two tree searches is shared by its points.
+constexpr size_t kBlockPoints = 32;
+// Relative slack on radii so float rounding never drops a true neighbour.
+constexpr float kSlack = 1e-4f;
+// nanoflann's radius search keeps distances below the radius, not equal:
+// a block of coincident points (r_c = extent = 0) needs a positive one.
+constexpr float kMinRadius = 1e-18f;
+// Rings around a block's centre that candidates are sorted into.
+constexpr size_t kRings = 16;
+
+// (squared distance, candidate slot) as one integer: non-negative floats
+// order as their bits do, so keys order by distance, then slot, and are
+// distinct.
+uint64_t Key(float sq_distance, uint32_t slot) {
+  uint32_t bits;
+  std::memcpy(&bits, &sq_distance, sizeof bits);
+  return uint64_t{bits} << 32 | slot;
+}
+uint32_t DistanceBits(uint64_t key) { return static_cast<uint32_t>(key >> 32); }
+uint32_t Slot(uint64_t key) { return static_cast<uint32_t>(key); }
+
+// The k-th smallest (1-based) of the n distinct keys in `work` (n >= k >= 1;
+// `work` is overwritten, `spare` is scratch of n entries) by quickselect
+// with branch-free partitions: the comparisons are unpredictable, so
+// branches would cost more than the arithmetic.
+uint64_t KthSmallest(uint64_t* work, uint64_t* spare, size_t n, size_t k) {
+  for (;;) {
+    if (n == 1) return work[0];
+    const uint64_t a = work[0], b = work[n / 2], c = work[n - 1];
+    const uint64_t pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));  // median of three
+    // Smaller keys fill spare from the front, larger from the back; each
+    // key is written to both ends and kept by one (the pivot by none).
+    size_t below = 0, above = 0;
+    for (size_t j = 0; j < n; ++j) {
+      const uint64_t x = work[j];
+      spare[below] = x;
+      spare[n - 1 - above] = x;
+      below += x < pivot;
+      above += x > pivot;
+    }
+    if (k == below + 1) return pivot;
+    uint64_t* next = work;
+    if (k <= below) {
+      work = spare;
+      n = below;
+    } else {
+      work = spare + (n - above);
+      k -= below + 1;
+      n = above;
+    }
+    spare = next;
+  }
+}
+
+// Per-thread buffers, reused from block to block.
+struct Scratch {
+  std::vector<uint32_t> idx;    // the block's candidates (point indices)
+  std::vector<float> d2;        // tree search output
+  std::vector<float> x, y, z;   // candidate positions, one array a coordinate
+  std::vector<float> dist;      // squared distances to the current point
+  std::vector<uint64_t> keys, work, spare;  // keys within the bound; selection scratch
+  std::vector<uint32_t> chosen;
+  std::vector<std::pair<uint32_t, uint32_t>> ties;  // (rank, index)
+  float previous_centre_kth = 0.0f;  // of the thread's previous block; 0 = none yet
+  std::vector<uint8_t> ring;
+  std::vector<uint32_t> sorted_idx;
+  std::array<uint32_t, kRings> ring_end{};
+};
+
+// Scanner grids give exact float ties at the k-th distance. Which of the
+// tied candidates make the list must not depend on the order of the points
+// or of the tree search: those of lowest rank (index when no ranks) do.
+// Redoes the choice of the `need` nearest among keys[0, count) into
+// s.chosen[first, first + need) when kth ties with a key left out.
+void ResolveTiesByRank(std::span<const uint32_t> rank, uint64_t kth, size_t count, size_t first, size_t need,
+                       Scratch& s) {
+  const uint32_t tied = DistanceBits(kth);
+  size_t chosen = first;
+  s.ties.clear();
+  for (size_t j = 0; j < count; ++j) {
+    const uint64_t key = s.keys[j];
+    const uint32_t index = s.idx[Slot(key)];
+    if (DistanceBits(key) < tied) {
+      s.chosen[chosen++] = index;
+    } else if (DistanceBits(key) == tied) {
+      s.ties.push_back({rank.empty() ? index : rank[index], index});
+    }
+  }
+  std::sort(s.ties.begin(), s.ties.end());
+  for (size_t t = 0; chosen < first + need; ++t) s.chosen[chosen++] = s.ties[t].second;
+}
+
+// The k nearest of one point p among the block's first m candidates, into
+// s.chosen[0, k), given bounds on p's k-th distance r_p: inner < r_p <=
+// bound. Candidates nearer than `inner` are in the list without a
+// comparison; the rest is chosen among those up to `bound`. Returns false
+// when the bounds do not hold (float rounding beyond the slack: the caller
+// then asks the tree).
+bool SelectNearest(const Eigen::Vector3f& p, float inner_sq, float bound_sq, size_t k, size_t m,
+                   std::span<const uint32_t> rank, Scratch& s, float& kth_sq) {
+  for (size_t j = 0; j < m; ++j) {  // as nanoflann's L2_Simple_Adaptor computes it
+    const float dx = p.x() - s.x[j], dy = p.y() - s.y[j], dz = p.z() - s.z[j];
+    s.dist[j] = dx * dx + dy * dy + dz * dz;
+  }
+  size_t inner = 0, between = 0;
+  for (size_t j = 0; j < m; ++j) {  // branch-free: both sets, each in slot order
+    const float d = s.dist[j];
+    s.chosen[inner] = s.idx[j];
+    s.keys[between] = Key(d, static_cast<uint32_t>(j));
+    inner += d < inner_sq;
+    between += (d >= inner_sq) & (d <= bound_sq);
+  }
+  if (inner >= k || inner + between < k) return false;
+  const size_t need = k - inner;
+  std::copy(s.keys.begin(), s.keys.begin() + static_cast<std::ptrdiff_t>(between), s.work.begin());
+  const uint64_t kth = KthSmallest(s.work.data(), s.spare.data(), between, need);
+  size_t chosen = inner;
+  bool tie_left_out = false;
+  for (size_t j = 0; j < between; ++j) {
+    const uint64_t key = s.keys[j];
+    s.chosen[chosen] = s.idx[Slot(key)];
+    chosen += key <= kth;
+    tie_left_out |= key > kth && DistanceBits(key) == DistanceBits(kth);
+  }
+  if (tie_left_out) ResolveTiesByRank(rank, kth, between, inner, need, s);
+  const uint32_t bits = DistanceBits(kth);
+  std::memcpy(&kth_sq, &bits, sizeof kth_sq);
+  return true;
+}
+
+// Orders the candidates s.idx (distances to the centre s.d2) by ring of
+// width radius / kRings around the centre (stable: search order within a
+// ring) into s.idx and s.x/y/z; s.ring_end[r] = end of ring r. A block
+// point p then only looks at the rings within |p - c| + r_p, about half.
+void SortIntoRings(std::span<const Eigen::Vector3f> points, float ring_scale, Scratch& s) {
+  const size_t m = s.idx.size();
+  s.ring.resize(m);
+  std::array<uint32_t, kRings + 1> start{};
+  for (size_t j = 0; j < m; ++j) {
+    const float reach = std::sqrt(s.d2[j]) * ring_scale;
+    s.ring[j] = static_cast<uint8_t>(std::min(reach, static_cast<float>(kRings - 1)));
+    ++start[s.ring[j] + 1];
+  }
+  for (size_t r = 1; r <= kRings; ++r) start[r] += start[r - 1];
+  for (size_t r = 0; r < kRings; ++r) s.ring_end[r] = start[r + 1];
+  for (auto* v : {&s.x, &s.y, &s.z, &s.dist}) v->resize(m);
+  s.sorted_idx.resize(m);
+  s.chosen.resize(m);
+  for (size_t j = 0; j < m; ++j) {
+    const uint32_t at = start[s.ring[j]]++;
+    const uint32_t c = s.idx[j];
+    s.sorted_idx[at] = c;
+    s.x[at] = points[c].x();
+    s.y[at] = points[c].y();
+    s.z[at] = points[c].z();
+  }
+  s.idx.swap(s.sorted_idx);
+}
+
+// Fills s.idx with the points within r_c + 2 extent of the block's centre
+// c and returns r_c, c's k-th nearest distance. Neighbouring blocks have
+// similar spacing, so one radius search with the previous block's r_c (and
+// a margin) mostly suffices: it holds c's k nearest when it returns at
+// least k points of which the k-th nearest fits the radius; otherwise a
+// k-nearest search measures r_c first.
+float GatherCandidates(const KdTree& tree, const Eigen::Vector3f& centre, float extent, size_t k, Scratch& s,
+                       float& radius_needed) {
+  if (s.previous_centre_kth > 0.0f) {
+    const float radius = (s.previous_centre_kth * 1.25f + 2.0f * extent) * (1.0f + kSlack);
+    tree.Radius(centre, radius, s.idx, s.d2);
+    const size_t m = s.idx.size();
+    if (m >= k) {
+      for (auto* v : {&s.keys, &s.work, &s.spare}) v->resize(std::max(m, v->size()));
+      for (size_t j = 0; j < m; ++j) s.work[j] = Key(s.d2[j], static_cast<uint32_t>(j));
+      const uint32_t bits = DistanceBits(KthSmallest(s.work.data(), s.spare.data(), m, k));
+      float kth_sq;
+      std::memcpy(&kth_sq, &bits, sizeof kth_sq);
+      const float centre_kth = std::sqrt(kth_sq);
+      const float needed = std::max((centre_kth + 2.0f * extent) * (1.0f + kSlack), kMinRadius);
+      if (needed <= radius) {
+        // Keep the candidates within the radius needed (in search order).
+        const float needed_sq = needed * needed;
+        size_t kept = 0;
+        for (size_t j = 0; j < m; ++j) {
+          s.idx[kept] = s.idx[j];
+          s.d2[kept] = s.d2[j];
+          kept += s.d2[j] <= needed_sq;
+        }
+        s.idx.resize(kept);
+        s.d2.resize(kept);
+        s.previous_centre_kth = centre_kth;
+        radius_needed = needed;
+        return centre_kth;
+      }
+    }
+  }
+  tree.Knn(centre, static_cast<int>(k), s.idx, s.d2);
+  const float centre_kth = std::sqrt(s.d2.back());
+  radius_needed = std::max((centre_kth + 2.0f * extent) * (1.0f + kSlack), kMinRadius);
+  tree.Radius(centre, radius_needed, s.idx, s.d2);
+  for (auto* v : {&s.keys, &s.work, &s.spare}) v->resize(std::max(s.idx.size(), v->size()));
+  s.previous_centre_kth = centre_kth;
+  return centre_kth;
+}
+
+// The k nearest of each point of one block. All points within r_p of a
+// block point p (r_p: its k-th nearest distance) lie within R = r_c + 2 e
+// of the block's centre c (r_c: c's k-th nearest distance, e: the largest
+// |p - c|), because r_p <= |p - c| + r_c. So one radius search of R around
+// c gives every block point a candidate set that holds its k nearest, and
+// each picks them by brute force.
+void BlockNeighbors(std::span<const Eigen::Vector3f> points, const KdTree& tree, std::span<const uint32_t> rank,
+                    std::span<const uint32_t> block, size_t k, Scratch& s, NeighborLists& lists,
+                    const NeighborVisitor& visit) {
+  Eigen::AlignedBox3f box;
+  for (const uint32_t i : block) box.extend(points[i]);
+  const Eigen::Vector3f centre = box.center();
+  float extent = 0.0f;
+  for (const uint32_t i : block) extent = std::max(extent, (points[i] - centre).norm());
+  float radius = 0.0f;
+  const float centre_kth = GatherCandidates(tree, centre, extent, k, s, radius);
+  const float ring_scale = radius > 0.0f ? static_cast<float>(kRings) / radius : 0.0f;
+  SortIntoRings(points, ring_scale, s);
+  // The bound on r_p keeps the selection short: r_p <= |p - c| + r_c, and
+  // r_p <= r_q + |p - q| for the block's previous point q, which lies close
+  // in Z-order (the tighter one).
+  float previous_kth = -1.0f;  // none yet
+  Eigen::Vector3f previous = centre;
+  for (const uint32_t i : block) {
+    const Eigen::Vector3f p = points[i];
+    const float step = (p - previous).norm();
+    const bool chained = previous_kth >= 0.0f;
+    const float from_centre = (p - centre).norm() + centre_kth;
+    const float bound = (chained ? std::min(from_centre, previous_kth + step) : from_centre) * (1.0f + kSlack);
+    // r_p >= r_q - |p - q| as well: what is nearer is in p's list.
+    const float inner = chained ? std::max(previous_kth - step, 0.0f) * (1.0f - kSlack) : 0.0f;
+    uint32_t* out = lists.indices.data() + static_cast<size_t>(i) * k;
+    // p's k nearest lie within |p - c| + r_p of c: the rings up to there.
+    const float reach = ((p - centre).norm() + bound) * (1.0f + kSlack) * ring_scale;
+    const size_t prefix = s.ring_end[static_cast<size_t>(std::min(reach, static_cast<float>(kRings - 1)))];
+    float kth_sq = 0.0f;
+    if (SelectNearest(p, inner * inner, bound * bound, k, prefix, rank, s, kth_sq)) {
+      std::copy(s.chosen.begin(), s.chosen.begin() + static_cast<std::ptrdiff_t>(k), out);
+      previous_kth = std::sqrt(kth_sq);
+    } else {  // never seen; stays exact should rounding ever defeat the slack
+      std::vector<uint32_t> idx;
+      std::vector<float> d2;
+      tree.Knn(p, static_cast<int>(k), idx, d2);
+      idx.resize(k, i);
+      std::copy(idx.begin(), idx.end(), out);
+      previous_kth = std::sqrt(d2.back());
+    }
+    previous = p;
+    if (visit) visit(i, {out, k});
+  }
+}
+
+}  // namespace
 
 Result<NeighborLists> FindNeighborLists(std::span<const Eigen::Vector3f> points, const KdTree& tree,
                                         const NeighborListOptions& options, const Progress& progress,
@@ -18,24 +286,28 @@ Result<NeighborLists> FindNeighborLists(std::span<const Eigen::Vector3f> points,
   if (tree.size() != points.size()) {
     return MakeError(ErrorCode::kInvalidArgument, "neighbour lists: the k-d tree was built on another cloud");
   }
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      return MakeError(ErrorCode::kInvalidData, "neighbour lists: point " + std::to_string(i) + " is not finite");
+    }
+  }
+  if (!options.tie_rank.empty() && options.tie_rank.size() != points.size()) {
+    return MakeError(ErrorCode::kInvalidArgument, "neighbour lists: tie_rank has " +
+                                                      std::to_string(options.tie_rank.size()) + " entries for " +
+                                                      std::to_string(points.size()) + " points");
+  }
   NeighborLists lists;
   lists.k = static_cast<int>(std::min<size_t>(static_cast<size_t>(options.k), points.size()));
   const size_t k = static_cast<size_t>(lists.k);
   lists.indices.resize(points.size() * k);
-  // Each point's query is independent of the others, so the lists are the
-  // same for any thread count and chunking.
-  const bool ok = ParallelFor(points.size(), 2048, options.threads, [&](size_t begin, size_t end, int) {
-    std::vector<uint32_t> idx;
-    std::vector<float> d2;
-    idx.reserve(k);
-    d2.reserve(k);
-    for (size_t i = begin; i < end; ++i) {
-      tree.Knn(points[i], lists.k, idx, d2);
-      // A k-d tree over n >= k points always finds k; pad defensively with the
-      // point itself (a self-loop changes nothing in region growing).
-      idx.resize(k, static_cast<uint32_t>(i));
-      std::copy(idx.begin(), idx.end(), lists.indices.begin() + static_cast<std::ptrdiff_t>(i * k));
-      if (visit) visit(i, idx);
+  const SpatialBlocks blocks = MakeSpatialBlocks(points, kBlockPoints);
+  std::vector<Scratch> scratch(static_cast<size_t>(ResolveThreadCount(options.threads)));
+  // Each point's list depends only on the points (and ranks), so the lists
+  // are the same for any thread count and chunking.
+  const bool ok = ParallelFor(blocks.count(), 64, options.threads, [&](size_t begin, size_t end, int thread) {
+    for (size_t b = begin; b < end; ++b) {
+      BlockNeighbors(points, tree, options.tie_rank, blocks.block(b), k, scratch[static_cast<size_t>(thread)], lists,
+                     visit);
     }
   }, progress, "neighbours");
   if (!ok) return MakeError(ErrorCode::kCancelled, "neighbour lists cancelled");

@@ -180,7 +180,7 @@ Result<RegionGrowingResult> GrowRegions(const PointCloud& cloud, const KdTree& t
     }
     resolved.curvature_threshold = CurvatureThresholdFromNoise(*scale, options.k);
   }
-  auto lists = FindNeighborLists(cloud.positions(), tree, {.k = options.k, .threads = options.threads},
+  auto lists = FindNeighborLists(cloud.positions(), tree, {.k = options.k, .threads = options.threads, .tie_rank = {}},
                                  progress.Sub(0.05, 0.8));
   if (!lists.ok()) return lists.error();
   return GrowRegionsFromNeighbors(cloud.normals(), cloud.curvature(), *lists, resolved, progress.Sub(0.8, 1.0));

@@ -28,7 +28,8 @@ Eigen::Vector3f OrientUp(const Eigen::Vector3f& n) {
 
 // PCA normals and curvature of the Z-ordered copy `work`, one k-nearest
 // search a point, kept as neighbour lists for the growth.
-Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& tree, const SurfacePreparationOptions& options,
+Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& tree,
+                                          const std::vector<uint32_t>* order, const SurfacePreparationOptions& options,
                                           std::vector<Eigen::Vector3f>& normals, std::vector<float>& curvature,
                                           size_t& invalid_count, const Progress& progress) {
   const auto& pts = work.positions();
@@ -55,8 +56,13 @@ Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& 
     normals[i] = normal;
     curvature[i] = pca.curvature;
   };
-  auto lists = FindNeighborLists(pts, tree, {.k = options.regions.k, .threads = options.regions.threads}, progress,
-                                 estimate_normal);
+  // Equal distances by cloud index: the lists (and so the normals) are the
+  // cloud order's.
+  NeighborListOptions list_options;
+  list_options.k = options.regions.k;
+  list_options.threads = options.regions.threads;
+  if (order) list_options.tie_rank = *order;
+  auto lists = FindNeighborLists(pts, tree, list_options, progress, estimate_normal);
   invalid_count = invalid.load();
   return lists;
 }
@@ -103,7 +109,7 @@ Result<SurfacePreparation> Prepare(PointCloud& cloud, const PointCloud& work, co
 
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> curvature;
-  auto lists = NormalsAndNeighbors(work, tree, options, normals, curvature, out.invalid_normals, progress.Sub(0.05, 0.85));
+  auto lists = NormalsAndNeighbors(work, tree, order, options, normals, curvature, out.invalid_normals, progress.Sub(0.05, 0.85));
   if (!lists.ok()) return lists.error();
   const size_t n = cloud.size();
   cloud.normals().resize(n);
