@@ -2,7 +2,7 @@
 // region (issue 4's benchmark "against PCL's SACMODEL_CYLINDER RANSAC (with
 // normals) on the same picked regions: radius and axis error side by side").
 //
-//   asbuilt-bench-pick-accuracy [--seeds 3,4,5] [--step 0.1] [--threads 2]
+//   asbuilt-bench-pick-accuracy [--seeds 3,4,5] [--step 0.1] [--isolated 12] [--threads 2]
 //
 // Scenes: generated pipe racks (6 pipes on the first level, 2 levels, a
 // back wall, floor clutter, columns in front) scanned by the TLS simulator
@@ -21,6 +21,9 @@
 //         SAC_RANSAC, normal distance weight 0.1, 10000 iterations, distance
 //         threshold 3 x the measured noise, radius limits of the sizes taken
 //         (bench/reference_pcl_cylinder.cpp).
+// A second part repeats the conditions of issue 4's PCL reference figure
+// (isolated generated pipes, 1-3 mm noise, half of them half-occluded, 10 %
+// outliers) with the same chain and the same PCL call (--isolated pipes).
 // Errors are against the synth truth; the region columns say how much of
 // the pipe the picked region holds and how much of it is the pipe (synth
 // object ids). Ratios > 1 mean ours is better.
@@ -32,6 +35,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -39,6 +44,8 @@
 #include "bench/reference_cylinder.h"
 #include "bench/truth_picks.h"
 #include "core/catalog/pipe_catalog.h"
+#include "core/fitting/fitting_test_scenes.h"
+#include "core/synth/object_type.h"
 #include "core/synth/pipe_rack_scene.h"
 #include "core/synth/tls_scanner.h"
 
@@ -132,7 +139,7 @@ Outcome Compare(const TruthPipe& truth, const Cylinder& fit) {
 }
 
 struct Row {
-  uint64_t seed = 0;
+  std::string scene;
   std::string pipe, nominal, verdict;
   size_t region_points = 0;
   double coverage = 0.0;  // of the pipe's scanned points, the fraction in the region
@@ -154,9 +161,10 @@ PclCylinderOptions PclOptions(const CloudScale& scale) {
   return o;
 }
 
-Row FitBoth(uint64_t seed, const PreparedSite& site, const TruthPipe& truth, const PclCylinderOptions& pcl_options) {
+Row FitBoth(const std::string& scene, const PreparedSite& site, const TruthPipe& truth,
+            const PclCylinderOptions& pcl_options) {
   Row row;
-  row.seed = seed;
+  row.scene = scene;
   row.pipe = truth.name;
   row.nominal = truth.nominal;
   const ObjectFit ours = FitObjectLikeFitPipes(site, truth.clicks);
@@ -186,7 +194,7 @@ std::string Cell(const Outcome& o, double Outcome::*field, int precision) {
 void PrintRow(const Row& r) {
   // The reason without its numbers: "refused: section is not a circle".
   const std::string verdict = r.verdict.substr(0, r.verdict.find(" ("));
-  fmt::print("| {} | {} | {} | {} | {:.0f} | {:.0f} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | {:.0f} |\n", r.seed,
+  fmt::print("| {} | {} | {} | {} | {:.0f} | {:.0f} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | {:.0f} |\n", r.scene,
              r.pipe, r.nominal, r.region_points, 100 * r.coverage, 100 * r.purity, verdict, Cell(r.ours, &Outcome::radius_mm, 2), Cell(r.ours, &Outcome::axis_deg, 3),
              Cell(r.ours, &Outcome::offset_mm, 1), r.ours.ms, Cell(r.pcl, &Outcome::radius_mm, 2),
              Cell(r.pcl, &Outcome::axis_deg, 3), Cell(r.pcl, &Outcome::offset_mm, 1), r.pcl.ms);
@@ -235,11 +243,7 @@ void PrintSummary(const char* title, const std::vector<Row>& rows, bool both_onl
   line("time per pipe median (ms)", Quantile(ours.ms, 0.5), Quantile(pcl.ms, 0.5), 1);
 }
 
-void Run(const std::vector<uint64_t>& seeds, double step_deg, int threads) {
-  fmt::print("# AsBuilt pick accuracy beside PCL's SACSegmentationFromNormals cylinder\n\n");
-  fmt::print("racks: 6 + smaller second-level pipes, back wall, clutter; TLS towards the rack at {} deg, 2 mm "
-             "range noise, 10 % outliers; seeds {}\n",
-             step_deg, fmt::join(seeds, ", "));
+std::vector<Row> RackRows(const std::vector<uint64_t>& seeds, double step_deg, int threads) {
   std::vector<Row> rows;
   for (uint64_t seed : seeds) {
     Scan scan = ScanRack(seed, step_deg);
@@ -247,26 +251,98 @@ void Run(const std::vector<uint64_t>& seeds, double step_deg, int threads) {
     const size_t points = scan.cloud.size();
     const PreparedSite site = PrepareLikeFitPipes(std::move(scan.cloud), threads);
     const PclCylinderOptions pcl_options = PclOptions(site.scale);
-    fmt::print("\nseed {}: {} points, {} pipes clicked, noise {:.2f} mm, spacing {:.1f} mm; PCL distance threshold "
-               "{:.1f} mm, radius limits {:.1f}..{:.1f} mm\n",
+    fmt::print("\nrack seed {}: {} points, {} pipes clicked, noise {:.2f} mm, spacing {:.1f} mm; PCL distance "
+               "threshold {:.1f} mm, radius limits {:.1f}..{:.1f} mm\n",
                seed, points, pipes.size(), site.scale.noise * 1e3, site.scale.spacing * 1e3,
                pcl_options.distance_threshold_m * 1e3, pcl_options.min_radius_m * 1e3,
                pcl_options.max_radius_m * 1e3);
-    for (const auto& pipe : pipes) rows.push_back(FitBoth(seed, site, pipe, pcl_options));
+    for (const auto& pipe : pipes) rows.push_back(FitBoth(fmt::format("rack {}", seed), site, pipe, pcl_options));
   }
-  fmt::print("\n## Per pipe (errors against the truth; '-' = no cylinder)\n\n");
-  fmt::print("| seed | pipe | size | region points | % of the pipe in it | % of it on the pipe | AsBuilt verdict | AsBuilt radius mm | AsBuilt axis deg | "
-             "AsBuilt axis offset mm | AsBuilt ms | PCL radius mm | PCL axis deg | PCL axis offset mm | PCL ms |\n");
+  return rows;
+}
+
+// ASME B36.10M sizes NPS 1/2..24, `count` of them evenly spread.
+std::vector<const catalog::PipeSize*> SpreadSizes(int count) {
+  std::vector<const catalog::PipeSize*> all;
+  for (const auto& size : catalog::DefaultPipeCatalog().sizes()) {
+    if (size.standard == "ASME B36.10M" && size.nominal_size_m >= 0.5 * kInch - 1e-9 &&
+        size.nominal_size_m <= 24 * kInch + 1e-9) {
+      all.push_back(&size);
+    }
+  }
+  std::sort(all.begin(), all.end(), [](auto* a, auto* b) { return a->outside_diameter_m < b->outside_diameter_m; });
+  std::vector<const catalog::PipeSize*> out;
+  for (int k = 0; k < count && !all.empty(); ++k) out.push_back(all[static_cast<size_t>(k) * all.size() / count]);
+  return out;
+}
+
+// Pipe k alone: 2 m long, 5 mm spacing, noise 1, 2, 3 mm in turn, every
+// second one half-occluded (a 180 deg arc), 10 % outliers in its bounds,
+// a slightly tilted axis, georeferenced; clicked at the middle of the seen arc.
+Row IsolatedRow(int k, const catalog::PipeSize& size, int threads) {
+  const double r = 0.5 * size.outside_diameter_m;
+  const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 0.1 * std::sin(k), 0.05 * std::cos(k)).normalized();
+  const double arc = k % 2 == 1 ? std::numbers::pi : 2 * std::numbers::pi;
+  fitting_testing::SampleSpec spec;
+  spec.spacing = 0.005;
+  spec.noise = 0.001 * (1 + k % 3);
+  spec.seed = 1000 + static_cast<uint64_t>(k);
+  PointCloud cloud(Eigen::Vector3d(500000.0, 4000000.0, 100.0));
+  cloud.positions() = fitting_testing::CylinderPoints(Eigen::Vector3d::Zero(), dir, r, 2.0, 0.0, arc, spec);
+  cloud.object_ids().assign(cloud.size(), 1);
+  std::mt19937_64 rng(spec.seed + 1);
+  spec.outliers = 0.10;
+  fitting_testing::AddOutliers(cloud.positions(), spec, rng);
+  cloud.object_ids().resize(cloud.size(), synth::kNoObject);
+
+  const Eigen::Vector3d x = dir.unitOrthogonal(), y = dir.cross(x);
+  const double mid = k % 2 == 1 ? 0.5 * arc : 0.5;
+  const Eigen::Vector3d target = r * (std::cos(mid) * x + std::sin(mid) * y);
+  size_t best = 0;
+  for (size_t i = 1; i < cloud.size(); ++i) {
+    if ((cloud.positions()[i].cast<double>() - target).squaredNorm() <
+        (cloud.positions()[best].cast<double>() - target).squaredNorm()) {
+      best = i;
+    }
+  }
+  TruthPipe truth{1, fmt::format("{:.0f} mm noise, {} deg", spec.noise * 1e3, arc * 180 / std::numbers::pi), size.nominal,
+                  size.standard, Cylinder{-1.0 * dir, dir, r}, 2.0, {cloud.positions()[best].cast<double>()}};
+  const PreparedSite site = PrepareLikeFitPipes(std::move(cloud), threads);
+  return FitBoth(fmt::format("isolated {}", k), site, truth, PclOptions(site.scale));
+}
+
+void PrintTable(const std::vector<Row>& rows) {
+  fmt::print("\n| scene | pipe | size | region points | % of the pipe in it | % of it on the pipe | AsBuilt verdict | "
+             "AsBuilt radius mm | AsBuilt axis deg | AsBuilt axis offset mm | AsBuilt ms | PCL radius mm | PCL axis deg "
+             "| PCL axis offset mm | PCL ms |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows) PrintRow(r);
   std::vector<double> coverage;
   for (const auto& r : rows) coverage.push_back(100 * r.coverage);
-  fmt::print("\npicked regions: median {:.0f} % of the pipe's scanned points (the job's coarse regions, 3 deg "
-             "smoothness, k 30)\n",
+  fmt::print("\npicked regions: median {:.0f} % of the pipe's points (the job's coarse regions: 3 deg smoothness, "
+             "k 30)\n",
              Quantile(coverage, 0.5));
-  fmt::print("\n## Summary\n");
-  PrintSummary("all clicked pipes (errors over the pipes each method fitted, time over all)", rows, false);
-  PrintSummary("pipes both methods fitted (same set)", rows, true);
+  PrintSummary("every clicked pipe (errors over the pipes each method fitted, time over all)", rows, false);
+  PrintSummary("the pipes both methods fitted (the same set)", rows, true);
+}
+
+void Run(const std::vector<uint64_t>& seeds, double step_deg, int isolated, int threads) {
+  fmt::print("# AsBuilt pick accuracy beside PCL's SACSegmentationFromNormals cylinder\n");
+  if (!seeds.empty()) {
+    fmt::print("\n## Scanned racks\n\nracks: 6 + smaller second-level pipes, back wall, clutter, columns; TLS "
+               "towards the rack at {} deg, 2 mm range noise, 10 % outliers; seeds {}\n",
+               step_deg, fmt::join(seeds, ", "));
+    PrintTable(RackRows(seeds, step_deg, threads));
+  }
+  if (isolated > 0) {
+    fmt::print("\n## Isolated pipes (the conditions of issue 4's PCL reference)\n\n{} pipes NPS 1/2..24, 2 m, "
+               "5 mm spacing, 1/2/3 mm noise, every second one half-occluded, 10 % outliers\n",
+               isolated);
+    std::vector<Row> rows;
+    const auto sizes = SpreadSizes(isolated);
+    for (size_t k = 0; k < sizes.size(); ++k) rows.push_back(IsolatedRow(static_cast<int>(k), *sizes[k], threads));
+    PrintTable(rows);
+  }
   fmt::print("\nAsBuilt time: FitPick per click + region + FitMultiPickPipe (preparation once per dataset, not "
              "counted); PCL time: NormalEstimation on the region + SACSegmentationFromNormals.\n"
              "Issue 4 targets: radius median <= 0.5 mm, max <= 2 mm; axis median <= 0.1 deg, max <= 0.2 deg. "
@@ -281,11 +357,13 @@ int main(int argc, char** argv) {
   CLI::App app{"AsBuilt pick accuracy beside PCL's cylinder RANSAC on the same picked regions"};
   std::vector<uint64_t> seeds = {3, 4, 5};
   double step_deg = 0.1;
+  int isolated = 12;
   int threads = 2;
-  app.add_option("--seeds", seeds, "rack seeds")->delimiter(',');
+  app.add_option("--seeds", seeds, "rack seeds (none: --seeds '')")->delimiter(',');
+  app.add_option("--isolated", isolated, "isolated pipes (0: none)");
   app.add_option("--step", step_deg, "scanner angular step (deg)");
   app.add_option("--threads", threads, "threads of the preparation");
   CLI11_PARSE(app, argc, argv);
-  asbuilt::bench::Run(seeds, step_deg, threads);
+  asbuilt::bench::Run(seeds, step_deg, isolated, threads);
   return 0;
 }
