@@ -14,7 +14,11 @@ namespace asbuilt {
 
 namespace {
 
-constexpr int kGrowRounds = 3;
+// Grow and refine until the cylinder settles (a start far off needs a few
+// rounds: each growth sees more of the pipe), at most this many times.
+constexpr int kMaxGrowRounds = 8;
+constexpr double kSettledRadiusM = 1e-4;
+constexpr double kSettledAxisM = 1e-4;
 
 std::string Fixed(double value, int decimals) {
   char buf[64];
@@ -213,8 +217,13 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
   Cylinder c = out.initial;
   const double noise = BandNoise(cloud, picks, c);
   double gate = options.grow_distance_m > 0.0 ? options.grow_distance_m : std::max(3.0 * noise, 0.005);
-  for (int round = 0; round < kGrowRounds; ++round) {
-    out.grown = Grow(cloud, region, picks, c, gate, options.gap_threshold_m);
+  // A section seen over a short arc (a pipe scanned from below) can be
+  // several mm off in radius: the first growth takes a wider gate so the
+  // refinement sees the pipe's whole length, the later ones the measured noise.
+  const double first_gate = options.grow_distance_m > 0.0 ? gate : std::max(gate, std::min(0.25 * c.radius, 0.03));
+  for (int round = 0; round < kMaxGrowRounds; ++round) {
+    const Cylinder before = c;
+    out.grown = Grow(cloud, region, picks, c, round == 0 ? first_gate : gate, options.gap_threshold_m);
     if (out.grown.size() < options.refine.min_inliers) {
       out.verdict = FitVerdict::Refused("too few points on the cylinder (" + std::to_string(out.grown.size()) + ")");
       return out;
@@ -228,6 +237,9 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
     out.fit = std::move(fit).value();
     c = out.fit.cylinder;
     if (options.grow_distance_m <= 0.0) gate = std::max(3.0 * out.fit.noise_sigma_m, 0.005);
+    const bool settled = std::abs(c.radius - before.radius) < kSettledRadiusM &&
+                         DistanceToAxis(before, c.point) < kSettledAxisM && AxisAngleDeg(before.direction, c.direction) < 0.01;
+    if (round >= 2 && settled) break;
   }
   out.verdict = FitVerdict::Pipe();
   return out;

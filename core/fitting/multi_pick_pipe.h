@@ -43,7 +43,7 @@ struct MultiPickOptions {
   // Largest |section radius - common radius|; 0 = max(0.15 r, 5 mm).
   double radius_tolerance_m = 0.0;
   // Largest angle between a pick's axis (or the centres' line) and the Gauss-map axis.
-  double max_angle_deg = 5.0;
+  double max_angle_deg = 10.0;
   // Growth gate around the surface; 0 = max(3 x the bands' noise, 5 mm).
   double grow_distance_m = 0.0;
   // Growing: inliers further apart along the axis than this are not

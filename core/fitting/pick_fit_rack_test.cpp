@@ -1,0 +1,92 @@
+// FitPick on scanned pipe racks against the synth truth: the clicks a user
+// makes on each straight pipe (NPS 1/2..24, the side facing the scanner),
+// on a cloud prepared as the fit_pipes job prepares it (PCA normals).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/catalog/pipe_catalog.h"
+#include "core/fitting/catalog_snap.h"
+#include "core/fitting/pick_fit.h"
+#include "core/fitting/rack_test_scene.h"
+
+namespace asbuilt {
+namespace {
+
+using fitting_testing::ScannedRack;
+using fitting_testing::ScannedRackScene;
+
+struct PickErrors {
+  std::vector<double> radius_mm, axis_deg, offset_mm;
+  int clicks = 0, confident = 0, nominal_right = 0;
+  std::map<std::string, int> reasons;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+
+bool InRange(const synth::CylinderTruth& c) {
+  const auto* size = catalog::DefaultPipeCatalog().FindNominal(c.nominal, c.standard);
+  return size != nullptr && size->nominal_size_m >= 0.5 * 0.0254 - 1e-9 && size->nominal_size_m <= 24 * 0.0254 + 1e-9;
+}
+
+void ClickRack(uint64_t seed, PickErrors& e) {
+  const ScannedRackScene& rack = ScannedRack(seed);
+  ASSERT_FALSE(rack.cloud.empty());
+  for (const auto& object : rack.truth.objects) {
+    if (object.type != synth::ObjectType::kPipe || !object.cylinder || !InRange(*object.cylinder)) continue;
+    const Cylinder truth = rack.Local(*object.cylinder);
+    for (const double f : {0.3, 0.5, 0.7}) {
+      const auto click = rack.ClickOn(object, f);
+      if (!click) continue;
+      ++e.clicks;
+      auto fit = FitPick(rack.cloud, *rack.tree, rack.scale, *click);
+      ASSERT_TRUE(fit.ok()) << fit.error().ToString();
+      if (!fit->verdict.confident) {
+        ++e.reasons[fit->verdict.reason.substr(0, fit->verdict.reason.find('('))];
+        continue;
+      }
+      ++e.confident;
+      e.radius_mm.push_back(std::abs(fit->cylinder.radius - truth.radius) * 1e3);
+      e.axis_deg.push_back(AxisAngleDeg(fit->cylinder.direction, truth.direction));
+      e.offset_mm.push_back(DistanceToAxis(truth, fit->cylinder.point) * 1e3);
+      // A confident pick is on the pipe clicked: its axis and centre, not a
+      // neighbour's (the radius of one section seen over a short arc from
+      // below is only a start; FitMultiPickPipe refines it along the pipe).
+      EXPECT_LT(e.axis_deg.back(), 5.0) << object.name << " at " << f;
+      EXPECT_LT(e.offset_mm.back(), 500 * truth.radius + 10.0) << object.name << " at " << f;
+      auto snap = SnapToCatalog(fit->cylinder.radius);
+      if (snap.ok() && snap->snapped() && snap->size->nominal == object.cylinder->nominal) ++e.nominal_right;
+    }
+  }
+}
+
+TEST(PickFitRack, ClicksOnScannedRackPipesAreConfidentAndMatchTheTruth) {
+  PickErrors e;
+  ClickRack(3, e);
+  ClickRack(4, e);
+  RecordProperty("clicks", e.clicks);
+  RecordProperty("confident", e.confident);
+  RecordProperty("nominal_right", e.nominal_right);
+  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
+  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
+  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
+  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
+  std::string reasons;
+  for (const auto& [why, n] : e.reasons) reasons += why + " x" + std::to_string(n) + "; ";
+  RecordProperty("refusals", reasons);
+  RecordProperty("offset_mm_median", std::to_string(Median(e.offset_mm)));
+  // Measured (docs/algorithms-fitting.md): 60 of 97 clicks confident, the
+  // rest refused with a reason (bent-axis test on short arcs, too few
+  // points where a column shadows the pipe, planar where only a sliver of
+  // a small pipe is seen); radius median 1.3 mm, axis median 0.75 deg.
+  EXPECT_GE(e.confident, e.clicks * 55 / 100) << reasons;
+  EXPECT_LE(Median(e.axis_deg), 1.0);
+  EXPECT_LE(Median(e.radius_mm), 2.0);
+}
+
+}  // namespace
+}  // namespace asbuilt
