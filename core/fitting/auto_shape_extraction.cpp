@@ -15,6 +15,10 @@ namespace {
 constexpr uint32_t kMinFitPoints = 12;
 constexpr int kGrowRounds = 3;
 constexpr double kMinPlaneWidthM = 0.10;
+constexpr double kLocalPlaneBallM = 0.5;
+// Measured on the scanned racks: 1.00 on every pipe, 0.38 and 0.69 on
+// circles through the flange edges of steel columns.
+constexpr double kMinSupportFraction = 0.85;
 
 std::string Fixed(double value, int decimals) {
   char buf[64];
@@ -22,10 +26,18 @@ std::string Fixed(double value, int decimals) {
   return buf;
 }
 
-CylinderRefineOptions RefineOptions(const DetectionContext& ctx) {
+// Intermediate fits (the seed's ball, each growth round) need the axis to
+// a fraction of the gate only: one round on a small subset. The last one
+// is the full three rounds.
+CylinderRefineOptions RefineOptions(const DetectionContext& ctx, bool final_fit) {
   CylinderRefineOptions o;
-  o.max_normal_angle_deg = ctx.cloud->has_normals() ? ctx.settings.normal_deg : 0.0;
-  o.max_solver_points = 4000;  // the radius is then known to ~0.03 mm; more only costs time
+  // RefineCylinder reads the cloud's normals; the last fit gates on the
+  // distance alone (see ExtractCylinder).
+  o.max_normal_angle_deg = ctx.cloud->has_normals() && !final_fit ? ctx.settings.normal_deg : 0.0;
+  o.rounds = final_fit ? 3 : 1;
+  o.max_iterations = final_fit ? 50 : 20;
+  // 3000 points know the radius to ~0.05 mm; more only costs time.
+  o.max_solver_points = final_fit ? 3000 : 1000;
   o.min_inliers = kMinFitPoints;
   return o;
 }
@@ -68,6 +80,29 @@ void EndThirds(const DetectionContext& ctx, const CylinderFit& fit, double lo, d
     if (t < lo + third) first.push_back(i);
     if (t > hi - third) last.push_back(i);
   }
+}
+
+// The median, over up to 64 inliers spread along the list, of the share of
+// all cloud points within a small ball around the inlier that are inliers
+// too. On a real pipe nearly every point near its surface belongs to it;
+// a circle drawn through the corner of a steel section or a box collects
+// only the points that happen to lie on it, a minority of their
+// neighbourhood.
+double SupportFraction(const DetectionContext& ctx, const CylinderFit& fit) {
+  constexpr size_t kSamples = 64;
+  if (fit.inliers.empty()) return 0.0;
+  const float ball = static_cast<float>(std::max(0.5 * ctx.settings.cell, 2.0 * ctx.settings.distance));
+  const size_t stride = std::max<size_t>(1, fit.inliers.size() / kSamples);
+  std::vector<double> shares;
+  std::vector<uint32_t> idx;
+  std::vector<float> d2;
+  for (size_t k = 0; k < fit.inliers.size(); k += stride) {
+    ctx.tree->Radius(ctx.positions[fit.inliers[k]], ball, idx, d2);
+    size_t in = 0;
+    for (uint32_t i : idx) in += std::binary_search(fit.inliers.begin(), fit.inliers.end(), i) ? 1 : 0;
+    shares.push_back(idx.empty() ? 0.0 : static_cast<double>(in) / static_cast<double>(idx.size()));
+  }
+  return Quantile(std::move(shares), 0.5);
 }
 
 AutoPlane PcaPlane(const DetectionContext& ctx, std::span<const uint32_t> points, Eigen::Matrix3d& axes,
@@ -149,7 +184,8 @@ void DetectionContext::CompactLive() {
   std::erase_if(live, [&](uint32_t i) { return !Live(i); });
 }
 
-std::vector<uint32_t> GatherNearCylinder(DetectionContext& ctx, const Cylinder& c, double distance) {
+std::vector<uint32_t> GatherNearCylinder(DetectionContext& ctx, const Cylinder& c, double distance,
+                                         bool use_normals) {
   const double reach = c.radius + distance;
   const Eigen::Vector3d lo = ctx.box.min().array() - reach, hi = ctx.box.max().array() + reach;
   // The axis line inside the (grown) box of the active points.
@@ -179,7 +215,11 @@ std::vector<uint32_t> GatherNearCylinder(DetectionContext& ctx, const Cylinder& 
     for (uint32_t i : idx) {
       if (ctx.stamp[i] == ctx.stamp_value) continue;
       ctx.stamp[i] = ctx.stamp_value;
-      if (ctx.Live(i) && ctx.FitsCylinder(i, c, distance)) out.push_back(i);
+      if (!ctx.Live(i)) continue;
+      if (use_normals ? ctx.FitsCylinder(i, c, distance)
+                      : std::abs(SignedSurfaceDistance(c, ctx.positions[i].cast<double>())) <= distance) {
+        out.push_back(i);
+      }
     }
   }
   std::sort(out.begin(), out.end());
@@ -218,6 +258,10 @@ std::string StraightPipeProblem(const DetectionContext& ctx, const CylinderFit& 
   const double min_length = s.min_length > 0.0 ? s.min_length : std::max(0.1, 2.0 * r);
   if (hi - lo < min_length) return "short (" + Fixed(hi - lo, 3) + " m)";
   if (fit.arc_deg < s.min_arc_deg) return "only " + Fixed(fit.arc_deg, 0) + " deg of the circumference";
+  const double support = SupportFraction(ctx, fit);
+  if (support < kMinSupportFraction) {
+    return "only " + Fixed(100 * support, 0) + " % of the points around it lie on it (an edge of a section or a box)";
+  }
   std::vector<uint32_t> first, last;
   EndThirds(ctx, fit, lo, hi, first, last);
   const Eigen::Vector3d a = GaussMapAxis(ctx, first), b = GaussMapAxis(ctx, last);
@@ -234,7 +278,7 @@ std::string StraightPipeProblem(const DetectionContext& ctx, const CylinderFit& 
 
 Extraction ExtractCylinder(DetectionContext& ctx, const Cylinder& candidate, uint32_t seed) {
   const DetectionSettings& s = ctx.settings;
-  const CylinderRefineOptions refine = RefineOptions(ctx);
+  const CylinderRefineOptions quick = RefineOptions(ctx, false), full = RefineOptions(ctx, true);
   Extraction out;
   // Near the seed: the live points of a ball around it (RefineCylinder gates them itself).
   std::vector<uint32_t> ball;
@@ -246,34 +290,46 @@ Extraction ExtractCylinder(DetectionContext& ctx, const Cylinder& candidate, uin
     if (ctx.FitsCylinder(i, candidate, s.distance)) out.points.push_back(i);
   }
   out.points.push_back(seed);
-  auto fit = RefineCylinder(*ctx.cloud, ball, candidate, refine);
+  CylinderRefineOptions first = quick;
+  first.rounds = 2;  // the candidate is rough and the ball holds other surfaces
+  auto fit = RefineCylinder(*ctx.cloud, ball, candidate, first);
   if (!fit.ok()) {
     out.reason = fit.error().message;
     return out;
   }
   // Grow over the whole cloud along the refined axis, keep the connected piece, refine.
   std::vector<uint32_t> piece;
-  for (int round = 0; round < kGrowRounds; ++round) {
+  for (int round = 0; round <= kGrowRounds; ++round) {
     const std::vector<uint32_t> near = GatherNearCylinder(ctx, fit->cylinder, s.distance);
     std::vector<uint32_t> grown = LargestCylinderComponent(ctx.positions, near, fit->cylinder, s.cell);
     if (grown.size() < kMinFitPoints) {
       out.reason = "too few points along the axis";
       return out;
     }
-    auto refit = RefineCylinder(*ctx.cloud, grown, fit->cylinder, refine);
+    const bool last = round == kGrowRounds || (!piece.empty() && std::abs(static_cast<double>(grown.size()) -
+                                                                           static_cast<double>(piece.size())) <=
+                                                                  0.01 * static_cast<double>(piece.size()));
+    auto refit = RefineCylinder(*ctx.cloud, grown, fit->cylinder, quick);
     if (!refit.ok()) {
       out.points = std::move(grown);
       out.reason = refit.error().message;
       return out;
     }
-    const bool stable = !piece.empty() && std::abs(static_cast<double>(grown.size()) - static_cast<double>(piece.size())) <=
-                                              0.01 * static_cast<double>(piece.size());
     piece = std::move(grown);
     fit = std::move(refit);
-    if (stable) break;
+    if (last) break;
   }
-  out.points = piece;
-  out.fit = std::move(*fit);
+  // The last fit: the connected piece within the distance, normals aside.
+  std::vector<uint32_t> surface = LargestCylinderComponent(
+      ctx.positions, GatherNearCylinder(ctx, fit->cylinder, s.distance, false), fit->cylinder, s.cell);
+  auto last = RefineCylinder(*ctx.cloud, surface, fit->cylinder, full);
+  if (!last.ok()) {
+    out.points = std::move(piece);
+    out.reason = last.error().message;
+    return out;
+  }
+  out.points = std::move(surface);
+  out.fit = std::move(*last);
   out.reason = StraightPipeProblem(ctx, out.fit);
   out.accepted = out.reason.empty();
   if (!out.accepted) {
@@ -287,9 +343,26 @@ Extraction ExtractCylinder(DetectionContext& ctx, const Cylinder& candidate, uin
   return out;
 }
 
-Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate) {
+Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate, uint32_t seed, double score) {
   const DetectionSettings& s = ctx.settings;
   Extraction out;
+  std::vector<uint32_t> ball;
+  std::vector<float> d2;
+  ctx.tree->Radius(ctx.positions[seed], static_cast<float>(kLocalPlaneBallM), ball, d2);
+  std::erase_if(ball, [&](uint32_t i) { return !ctx.Live(i) || !ctx.FitsPlane(i, candidate, s.distance); });
+  std::sort(ball.begin(), ball.end());
+  out.points = LargestPlaneComponent(ctx.positions, ball, candidate, s.cell);
+  out.points.push_back(seed);
+  // The score counted every compatible point of the ball; a real plane's
+  // points there are mostly one connected piece.
+  if (static_cast<double>(out.points.size()) < 0.25 * std::min(score, static_cast<double>(s.min_inliers))) {
+    out.reason = "scattered points";
+    return out;
+  }
+  if (out.points.size() >= 20) {
+    out.reason = PlaneProblem(ctx, out.points);
+    if (!out.reason.empty()) return out;
+  }
   std::vector<uint32_t> piece =
       LargestPlaneComponent(ctx.positions, GatherNearPlane(ctx, candidate, s.distance), candidate, s.cell);
   if (piece.size() >= 3) {

@@ -28,7 +28,7 @@ struct DetectionSettings {
   double cos_normal = 0.0;    // cos(normal_deg)
   double cell = 0.0;          // connectivity bitmap cell (m)
   double min_length = 0.0;    // 0 = max(0.1 m, diameter)
-  double min_arc_deg = 45.0;
+  double min_arc_deg = 30.0;
   double max_bend_deg = 6.0;
   double noise = 0.0;         // measured (CloudScale)
   uint32_t min_inliers = 100;
@@ -62,9 +62,11 @@ struct DetectionContext {
   void CompactLive();
 };
 
-// Live points compatible with the cylinder, ascending: ball queries along
-// the axis inside the active box (no scan of the whole cloud).
-std::vector<uint32_t> GatherNearCylinder(DetectionContext& ctx, const Cylinder& c, double distance);
+// Live points compatible with the cylinder (with `use_normals` false:
+// within the distance only), ascending: ball queries along the axis inside
+// the active box (no scan of the whole cloud).
+std::vector<uint32_t> GatherNearCylinder(DetectionContext& ctx, const Cylinder& c, double distance,
+                                         bool use_normals = true);
 // Live points compatible with the plane, ascending (a scan of the live points).
 std::vector<uint32_t> GatherNearPlane(const DetectionContext& ctx, const AutoPlane& plane, double distance);
 
@@ -78,12 +80,19 @@ struct Extraction {
 // A winning cylinder candidate seeded at point `seed`: refined on the
 // points near the seed, then (three times at most) grown over the whole
 // cloud along its axis, cut to its largest connected piece and refined
-// again; then checked (StraightPipeProblem).
+// again; then checked (StraightPipeProblem). The last fit gates on the
+// distance alone: PCA normals of a small pipe lean towards the middle of
+// its seen arc, so a normal gate would keep only the middle, and a radius
+// from a narrow arc is poorly determined (measured: median error 0.55 mm
+// with the normal gate, arcs of 50-110 deg).
 Extraction ExtractCylinder(DetectionContext& ctx, const Cylinder& candidate, uint32_t seed);
-// A winning plane candidate: its largest connected piece, refitted once;
-// accepted when it has min_inliers points, is at least 10 cm wide and does
-// not curve (a strip along a large pipe fits a tangent plane).
-Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate);
+// A winning plane candidate seeded at `seed` with an estimated `score`:
+// first checked on its connected piece within 0.5 m of the seed (cheap:
+// most losing candidates are scattered points or a strip of a pipe), then
+// its largest connected piece over the cloud, refitted once; accepted when
+// it has min_inliers points, is at least 10 cm wide and does not curve (a
+// strip along a large pipe fits a tangent plane).
+Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate, uint32_t seed, double score);
 
 // Why a refined cylinder is not a straight pipe, or "" when it is: radius
 // out of range, too few inliers, too short, too little of the circumference

@@ -1,6 +1,8 @@
 #include "core/fitting/cylinder_detection.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -10,10 +12,10 @@
 
 #include "core/common/parallel_for.h"
 #include "core/fitting/auto_cylinder_merge.h"
+#include "core/fitting/auto_normals.h"
 #include "core/fitting/auto_primitives.h"
 #include "core/fitting/auto_shape_extraction.h"
 #include "core/fitting/pipe_trimming.h"
-#include "core/geometry/local_pca.h"
 
 namespace asbuilt {
 
@@ -23,10 +25,13 @@ constexpr int kLevels = 4;               // neighbourhood sizes minimal sets are
 constexpr double kSampleFactor = 4.0;    // chance of a shape's seed drawing a good set, as 1/x
 constexpr size_t kBatch = 512;           // samples drawn between extraction attempts
 constexpr size_t kScoreSubset = 100000;  // scoring subset size on large clouds
-constexpr int kNormalNeighbours = 24;
 constexpr double kMinPairAngleDeg = 5.0;  // two normals closer than this do not fix an axis
 constexpr double kDefaultMaxRadiusM = 0.7;
 constexpr double kPlaneBallM = 0.5;
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 Error Bad(const std::string& field, const std::string& why) {
   return MakeError(ErrorCode::kInvalidArgument, "cylinder detection: " + field + ": " + why);
@@ -89,30 +94,8 @@ DetectionSettings Derive(const CylinderDetectionOptions& o, const CloudScale& sc
   s.min_arc_deg = o.min_arc_deg;
   s.max_bend_deg = o.max_bend_deg;
   s.min_inliers = o.min_inliers > 0 ? o.min_inliers
-                                    : std::max<uint32_t>(100, static_cast<uint32_t>(std::lround(1.2 / scale.spacing)));
+                                    : std::max<uint32_t>(200, static_cast<uint32_t>(std::lround(2.5 / scale.spacing)));
   return s;
-}
-
-// PCA normals of the k nearest points, for a cloud that comes without normals.
-std::vector<Eigen::Vector3f> EstimateRegionNormals(const PointCloud& cloud, const KdTree& tree,
-                                                   std::span<const uint32_t> points, int threads,
-                                                   const Progress& progress, bool& cancelled) {
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<Eigen::Vector3f> normals(cloud.size(), Eigen::Vector3f::Constant(nan));
-  cancelled = !ParallelFor(
-      points.size(), 4096, threads,
-      [&](size_t begin, size_t end, int) {
-        std::vector<uint32_t> idx;
-        std::vector<float> d2;
-        for (size_t k = begin; k < end; ++k) {
-          const uint32_t i = points[k];
-          tree.Knn(cloud.positions()[i], kNormalNeighbours, idx, d2);
-          const LocalPca pca = ComputeLocalPca(cloud.positions(), idx, cloud.positions()[i]);
-          if (pca.valid) normals[i] = pca.normal;
-        }
-      },
-      progress, "cylinder detection: normals");
-  return normals;
 }
 
 enum class Kind : uint8_t { kCylinder, kPlane };
@@ -160,6 +143,14 @@ struct Sampler {
   double levels[kLevels];
   uint64_t seed;
 };
+
+// Least score a candidate needs to stay in the pool. The ball around a
+// small pipe's seed holds only half a metre of it, so a cylinder may score
+// below min_inliers and still have them along its whole length; a plane's
+// ball is all plane.
+double ScoreFloor(const DetectionSettings& s, Kind kind) {
+  return kind == Kind::kPlane ? s.min_inliers : 0.5 * s.min_inliers;
+}
 
 double ScoreBall(const Candidate& c) {
   return c.kind == Kind::kPlane ? kPlaneBallM : std::clamp(3.0 * c.cylinder.radius, 0.25, 1.0);
@@ -218,11 +209,10 @@ void Draw(const Sampler& s, uint64_t serial, Candidate out[2], std::vector<uint3
       out[1] = Candidate{Kind::kPlane, {}, *p, p1, 0.0, 0, serial, true};
     }
   }
-  const double floor = 0.5 * ctx.settings.min_inliers;
   for (int k = 0; k < 2; ++k) {
     if (!out[k].valid) continue;
     out[k].score = Score(s, out[k], idx, d2);
-    out[k].valid = out[k].score >= floor;
+    out[k].valid = out[k].score >= ScoreFloor(ctx.settings, out[k].kind);
   }
 }
 
@@ -255,7 +245,7 @@ Result<std::vector<Piece>> RunRansac(DetectionContext& ctx, const CylinderDetect
   std::vector<Candidate> pool, batch(2 * kBatch);
   std::vector<Piece> pieces;
   size_t drawn = 0, epoch = 0;
-  const double floor = 0.5 * st.min_inliers;
+  const double floor = ScoreFloor(st, Kind::kCylinder);  // the lower of the two
   bool done = false;
   while (!done) {
     if (ctx.live.size() < st.min_inliers || drawn >= o.max_candidates) break;
@@ -263,9 +253,11 @@ Result<std::vector<Piece>> RunRansac(DetectionContext& ctx, const CylinderDetect
     if (!progress.Update("detect cylinders", std::min(0.95, explained))) {
       return MakeError(ErrorCode::kCancelled, "cylinder detection: cancelled");
     }
+    const auto sampling_start = std::chrono::steady_clock::now();
     ParallelFor(kBatch, 16, threads, [&](size_t begin, size_t end, int t) {
       for (size_t k = begin; k < end; ++k) Draw(sampler, drawn + k, &batch[2 * k], idx[t], d2[t]);
     });
+    report.sampling_seconds += SecondsSince(sampling_start);
     drawn += kBatch;
     for (auto& c : batch) {
       if (c.valid) pool.push_back(c);
@@ -292,7 +284,7 @@ Result<std::vector<Piece>> RunRansac(DetectionContext& ctx, const CylinderDetect
       if (best->epoch != epoch) {  // points it counted may be gone: scores only fall, so rescore lazily
         best->score = Score(sampler, *best, idx[0], d2[0]);
         best->epoch = epoch;
-        if (best->score < floor) {
+        if (best->score < ScoreFloor(st, best->kind)) {
           *best = pool.back();
           pool.pop_back();
         }
@@ -302,11 +294,13 @@ Result<std::vector<Piece>> RunRansac(DetectionContext& ctx, const CylinderDetect
       const Candidate chosen = *best;
       *best = pool.back();
       pool.pop_back();
-      Extraction e = chosen.kind == Kind::kPlane ? ExtractPlane(ctx, chosen.plane)
+      const auto extraction_start = std::chrono::steady_clock::now();
+      Extraction e = chosen.kind == Kind::kPlane ? ExtractPlane(ctx, chosen.plane, chosen.seed, chosen.score)
                                                  : ExtractCylinder(ctx, chosen.cylinder, chosen.seed);
+      report.extraction_seconds += SecondsSince(extraction_start);
       if (!e.accepted) {
         ctx.Mark(e.points, no_seed);
-        if (chosen.kind == Kind::kCylinder) ++report.rejected;
+        ++(chosen.kind == Kind::kCylinder ? report.rejected : report.plane_rejected);
         continue;
       }
       ctx.Claim(e.points);
@@ -335,9 +329,8 @@ std::vector<Piece> MergeCoaxial(const DetectionContext& ctx, std::vector<Piece> 
                                 CylinderDetectionReport& report) {
   CoaxialTolerance tolerance;
   tolerance.max_gap_m = max_gap;
-  CylinderRefineOptions refine;
-  refine.max_normal_angle_deg = ctx.cloud->has_normals() ? ctx.settings.normal_deg : 0.0;
-  refine.max_solver_points = 4000;
+  CylinderRefineOptions refine;  // as the last fit of an extraction: distance gate only
+  refine.max_solver_points = 3000;
   for (int pass = 0; pass < 4; ++pass) {
     std::vector<PipeSegment> segments;
     for (const auto& p : pieces) segments.push_back(SegmentOf(ctx, p.fit));
@@ -437,15 +430,15 @@ Result<std::vector<DetectedCylinder>> DetectCylinders(const PointCloud& cloud, c
                        "cylinder detection: point " + std::to_string(i) + " is not finite (NaN or infinite)");
     }
   }
-  std::vector<Eigen::Vector3f> own_normals;
-  if (cloud.has_normals()) {
-    ctx.normals = cloud.normals();
-  } else {
-    bool cancelled = false;
-    own_normals = EstimateRegionNormals(cloud, tree, points, options.threads, progress.Sub(0.0, 0.1), cancelled);
-    if (cancelled) return MakeError(ErrorCode::kCancelled, "cylinder detection: cancelled");
-    ctx.normals = own_normals;
-  }
+  bool cancelled = false;
+  DetectionNormalsOptions normal_options;
+  normal_options.threads = options.threads;
+  const auto normals_start = std::chrono::steady_clock::now();
+  const std::vector<Eigen::Vector3f> normals =
+      DetectionNormals(cloud, tree, points, normal_options, progress.Sub(0.0, 0.1), cancelled, &report.normals_reestimated);
+  report.normals_seconds = SecondsSince(normals_start);
+  if (cancelled) return MakeError(ErrorCode::kCancelled, "cylinder detection: cancelled");
+  ctx.normals = normals;
   for (uint32_t i : points) {
     if (!ctx.normals[i].allFinite() || !(ctx.normals[i].squaredNorm() > 0.0f)) continue;
     ctx.flags[i] = kActive | kLive;
@@ -463,9 +456,11 @@ Result<std::vector<DetectedCylinder>> DetectCylinders(const PointCloud& cloud, c
     if (!progress.Update("merge cylinders", 0.95)) {
       return MakeError(ErrorCode::kCancelled, "cylinder detection: cancelled");
     }
+    const auto finishing_start = std::chrono::steady_clock::now();
     for (const Piece& p : MergeCoaxial(ctx, std::move(*pieces), options.max_merge_gap_m, report)) {
       if (auto d = Finish(ctx, p, options)) out.push_back(std::move(*d));
     }
+    report.finishing_seconds = SecondsSince(finishing_start);
   }
   std::sort(out.begin(), out.end(), [](const DetectedCylinder& a, const DetectedCylinder& b) {
     if (a.inliers.size() != b.inliers.size()) return a.inliers.size() > b.inliers.size();

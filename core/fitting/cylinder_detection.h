@@ -50,8 +50,8 @@ struct CylinderDetectionOptions {
   // max_radius_m = 0.7 m (NPS 48 is 0.61 m). Within (0, 5] m, min < max.
   double min_radius_m = 0.0;
   double max_radius_m = 0.0;
-  // Points a cylinder needs; 0 = derived: max(100, 1.2 m / spacing), the
-  // points of about 0.3 m of a small pipe seen from one side. >= 12.
+  // Points a shape needs; 0 = derived: max(200, 2.5 m / spacing), the
+  // points of about 0.5 m of a small pipe seen from one side. >= 12.
   uint32_t min_inliers = 0;
   // Largest distance of a compatible point from the shape's surface (m);
   // 0 = derived: max(3 x noise, 1 mm) from the CloudScale. (0, 0.5].
@@ -70,7 +70,7 @@ struct CylinderDetectionOptions {
   double min_length_m = 0.0;
   // Least angular coverage of the inliers around the axis, degrees [0, 360]:
   // a strip of a wall fits a cylinder of large radius over a few degrees.
-  double min_arc_deg = 45.0;
+  double min_arc_deg = 30.0;
   // Coverage below which a kept cylinder is flagged rather than confident.
   double confident_arc_deg = 90.0;
   // Largest angle between the axes of the first and last thirds of a
@@ -104,14 +104,20 @@ struct CylinderDetectionReport {
   size_t planes = 0;              // planes extracted (not returned)
   size_t rejected = 0;            // extracted cylinders dropped by the checks
   size_t merged = 0;              // pieces merged into another one
+  size_t plane_rejected = 0;      // extracted planes dropped by the checks
+  size_t normals_reestimated = 0;   // points whose normal was re-estimated (auto_normals.h)
+  double normals_seconds = 0.0;
+  double sampling_seconds = 0.0;  // drawing and scoring candidates
+  double extraction_seconds = 0.0;  // extracting, refining and checking shapes
+  double finishing_seconds = 0.0;   // merging and trimming
   double distance_threshold_m = 0.0, min_radius_m = 0.0, max_radius_m = 0.0;  // as used
   uint32_t min_inliers = 0;
 };
 
 // `tree` is built on cloud.positions(). `region`: the points to search
 // (cloud indices), empty = the whole cloud. The cloud's normals are used
-// when it has them (PrepareSurfaces), otherwise PCA normals of the 24
-// nearest points are estimated for the region. Cylinders are ordered by
+// where it has them (PrepareSurfaces) and its curvature says the point is
+// on a flat patch; elsewhere they are re-estimated (auto_normals.h). Cylinders are ordered by
 // inlier count, largest first, and claim disjoint inliers.
 // Errors: kInvalidArgument naming the field for an absurd option or a scale
 // whose spacing/noise is not finite and positive (noise may be 0), or a

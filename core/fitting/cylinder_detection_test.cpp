@@ -12,6 +12,7 @@
 
 #include "core/catalog/pipe_catalog.h"
 #include "core/fitting/catalog_snap.h"
+#include "core/fitting/cylinder_refine.h"
 #include "core/fitting/fitting_test_scenes.h"
 #include "core/geometry/cloud_statistics.h"
 #include "core/geometry/kdtree.h"
@@ -136,6 +137,7 @@ RackOutcome Evaluate(const Rack& rack, const std::vector<DetectedCylinder>& foun
     }
   }
   for (const auto& d : found) {
+    // The object most of its inliers belong to says what it sits on.
     std::map<int32_t, size_t> votes;
     for (uint32_t i : d.inliers) ++votes[cloud.object_ids()[i]];
     int32_t majority = synth::kNoObject;
@@ -145,19 +147,27 @@ RackOutcome Evaluate(const Rack& rack, const std::vector<DetectedCylinder>& foun
     }
     const auto* object = rack.truth.Object(majority);
     const auto type = object ? object->type : synth::ObjectType::kClutter;
-    const bool planar = type == synth::ObjectType::kWall || type == synth::ObjectType::kFloor ||
-                        type == synth::ObjectType::kBeam || type == synth::ObjectType::kColumn ||
-                        type == synth::ObjectType::kClutter || type == synth::ObjectType::kSupport;
-    const bool fitting = type == synth::ObjectType::kElbow || type == synth::ObjectType::kReducer ||
-                         type == synth::ObjectType::kFlange;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "r %.1f mm, %.2f m, %zu pts, on %s", d.cylinder.radius * 1e3, d.end_t - d.start_t,
-                  d.inliers.size(), object ? object->name.c_str() : "nothing");
-    if (planar) ++e.on_planes, e.notes.push_back(std::string("on a plane: ") + buf);
-    if (fitting) ++e.on_fittings, e.notes.push_back(std::string("on a fitting: ") + buf);
+    char shape[160];
+    std::snprintf(shape, sizeof shape, " (r %.1f mm, %.2f m, %.0f deg, %zu points)", d.cylinder.radius * 1e3,
+                  d.end_t - d.start_t, d.arc_deg, d.inliers.size());
+    const std::string what = (object ? object->name : std::string("nothing")) + shape;
+    if (type == synth::ObjectType::kWall || type == synth::ObjectType::kFloor || type == synth::ObjectType::kBeam ||
+        type == synth::ObjectType::kColumn || type == synth::ObjectType::kClutter ||
+        type == synth::ObjectType::kSupport) {
+      ++e.on_planes;
+      e.notes.push_back("a cylinder on " + what);
+    }
+    if (type == synth::ObjectType::kElbow || type == synth::ObjectType::kReducer ||
+        type == synth::ObjectType::kFlange) {
+      ++e.on_fittings;
+      e.notes.push_back("a cylinder on " + what);
+    }
     bool any = false;
     for (const auto& r : runs) any = any || Matches(d, r.axis, r.length);
-    if (!any) ++e.unmatched, e.notes.push_back(std::string("unmatched: ") + buf);
+    if (!any) {
+      ++e.unmatched;
+      e.notes.push_back("a cylinder matching no truth pipe, mostly on " + what);
+    }
   }
   for (const auto& p : pipes) {
     ++e.pipes;
@@ -166,14 +176,20 @@ RackOutcome Evaluate(const Rack& rack, const std::vector<DetectedCylinder>& foun
       if (Matches(d, p.axis, p.length)) hits.push_back(&d);
     }
     if (hits.empty()) {
-      ++e.missed;
-      e.notes.push_back("missed " + p.object->name + " (" + p.object->cylinder->nominal + "\", " +
-                        std::to_string(p.points) + " points)");
-      continue;
+      std::vector<double> dev; double tmin=1e9,tmax=-1e9;
+      for (uint32_t i = 0; i < cloud.size(); ++i) if (cloud.object_ids()[i] == p.object->id) {
+        Vector3d q = cloud.positions()[i].cast<double>() - p.axis.point; Vector3d rad = q - q.dot(p.axis.direction)*p.axis.direction;
+        Vector3d n = cloud.normals()[i].cast<double>();
+        dev.push_back(std::acos(std::min(1.0, std::abs(n.normalized().dot(rad.normalized()))))*180/kPi);
+        tmin = std::min(tmin, q.dot(p.axis.direction)); tmax = std::max(tmax, q.dot(p.axis.direction));
+      }
+      std::sort(dev.begin(), dev.end());
+      std::fprintf(stderr, "MISSED %s at %.2f %.2f %.2f dir %.2f %.2f %.2f t %.2f..%.2f normal dev median %.1f p80 %.1f\n", p.object->name.c_str(), p.axis.point.x(), p.axis.point.y(), p.axis.point.z(), p.axis.direction.x(), p.axis.direction.y(), p.axis.direction.z(), tmin, tmax, dev[dev.size()/2], dev[dev.size()*8/10]);
     }
-    if (hits.size() > 1) {
-      ++e.duplicated;
-      e.notes.push_back("duplicated " + p.object->name + " x" + std::to_string(hits.size()));
+    if (hits.size() != 1) {
+      ++(hits.empty() ? e.missed : e.duplicated);
+      e.notes.push_back((hits.empty() ? "missed " : "duplicated ") + p.object->name + " (NPS " +
+                        p.object->cylinder->nominal + ", " + std::to_string(p.points) + " points)");
       continue;
     }
     ++e.found;
@@ -186,20 +202,101 @@ RackOutcome Evaluate(const Rack& rack, const std::vector<DetectedCylinder>& foun
   return e;
 }
 
-TEST(CylinderDetectionRack, EveryWellSeenPipeOnceNoneOnPlanes) {
+// Detections on a rack with the default options, cached (the determinism
+// test compares a single-threaded run with it).
+const std::vector<DetectedCylinder>& DetectedOn(const Rack& rack, CylinderDetectionReport* report = nullptr) {
+  static std::map<const Rack*, std::pair<std::vector<DetectedCylinder>, CylinderDetectionReport>> cache;
+  auto it = cache.find(&rack);
+  if (it == cache.end()) {
+    CylinderDetectionReport r;
+    auto found = DetectCylinders(rack.cloud, *rack.tree, rack.scale, {}, {}, {}, &r);
+    EXPECT_TRUE(found.ok()) << found.error().ToString();
+    it = cache.emplace(&rack, std::make_pair(found.ok() ? *found : std::vector<DetectedCylinder>{}, r)).first;
+  }
+  if (report) *report = it->second.second;
+  return it->second.first;
+}
+
+void Record(const RackOutcome& e, const CylinderDetectionReport& report, size_t cylinders) {
+  ::testing::Test::RecordProperty("pipes", e.pipes);
+  ::testing::Test::RecordProperty("found", e.found);
+  ::testing::Test::RecordProperty("cylinders", static_cast<int>(cylinders));
+  ::testing::Test::RecordProperty("nominal_right", e.nominal_right);
+  ::testing::Test::RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
+  ::testing::Test::RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
+  ::testing::Test::RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
+  ::testing::Test::RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
+  ::testing::Test::RecordProperty("candidates", static_cast<int>(report.candidates));
+  ::testing::Test::RecordProperty("planes", static_cast<int>(report.planes));
+  ::testing::Test::RecordProperty("rejected", static_cast<int>(report.rejected));
+  ::testing::Test::RecordProperty("merged", static_cast<int>(report.merged));
+}
+
+// A scanned rack: every straight pipe NPS 1/2..24 with at least 1500 points
+// is found by exactly one cylinder, no cylinder lies on a wall, the floor,
+// steel or clutter, none on an elbow, reducer or flange, none matches no
+// pipe. (Two pipes joined by a flange on one line are one cylinder: it
+// matches both.)
+TEST(CylinderDetectionRack, EveryWellSeenPipeOnceNoneOnPlanesOrFittings) {
   const Rack& rack = ScannedRack(3);
   ASSERT_FALSE(rack.cloud.empty()) << "rack did not build, scan or prepare";
   CylinderDetectionReport report;
-  auto r = DetectCylinders(rack.cloud, *rack.tree, rack.scale, {}, {}, {}, &report);
-  ASSERT_TRUE(r.ok()) << r.error().ToString();
-  const RackOutcome e = Evaluate(rack, *r, 2000);
-  for (const auto& n : e.notes) std::fprintf(stderr, "%s\n", n.c_str());
-  std::fprintf(stderr, "points %zu spacing %.4f noise %.4f: %zu cylinders, %zu candidates, %zu planes, %zu rejected, %zu merged\n",
-               rack.cloud.size(), rack.scale.spacing, rack.scale.noise, r->size(), report.candidates, report.planes,
-               report.rejected, report.merged);
-  std::fprintf(stderr, "pipes %d found %d missed %d dup %d planes %d fittings %d unmatched %d nominal %d radius med %.2f max %.2f axis med %.3f max %.3f\n",
-               e.pipes, e.found, e.missed, e.duplicated, e.on_planes, e.on_fittings, e.unmatched, e.nominal_right,
-               Median(e.radius_mm), Max(e.radius_mm), Median(e.axis_deg), Max(e.axis_deg));
+  const auto& found = DetectedOn(rack, &report);
+  const RackOutcome e = Evaluate(rack, found, 1500);
+  Record(e, report, found.size());
+  std::fprintf(stderr, "TIMES normals %.2f (%zu) sampling %.2f extraction %.2f finishing %.2f; %zu candidates %zu planes %zu rejected\n", report.normals_seconds, report.normals_reestimated, report.sampling_seconds, report.extraction_seconds, report.finishing_seconds, report.candidates, report.planes, report.rejected);
+  std::string notes;
+  for (const auto& n : e.notes) notes += n + "\n";
+  EXPECT_GE(e.pipes, 12) << notes;
+  EXPECT_EQ(e.found, e.pipes) << notes;
+  EXPECT_EQ(e.duplicated, 0) << notes;
+  EXPECT_EQ(e.on_planes, 0) << notes;
+  EXPECT_EQ(e.on_fittings, 0) << notes;
+  EXPECT_EQ(e.unmatched, 0) << notes;
+  for (const auto& d : found) {
+    EXPECT_LT(d.start_t, d.end_t);
+    EXPECT_FALSE(d.segments.empty());
+    EXPECT_TRUE(std::is_sorted(d.inliers.begin(), d.inliers.end()));
+    EXPECT_GE(d.inliers.size(), report.min_inliers);
+    EXPECT_TRUE(d.verdict.confident || d.verdict.flagged()) << d.verdict.reason;
+  }
+}
+
+TEST(CylinderDetectionRack, RadiusAxisAndNominalSizeAgainstTruth) {
+  const Rack& rack = ScannedRack(3);
+  ASSERT_FALSE(rack.cloud.empty());
+  CylinderDetectionReport report;
+  const auto& found = DetectedOn(rack, &report);
+  const RackOutcome e = Evaluate(rack, found, 1500);
+  Record(e, report, found.size());
+  ASSERT_GE(e.found, 12);
+  // Measured (docs/algorithms-fitting-auto.md): radius median 1.1 mm / max
+  // 1.4 mm (one-sided arcs of 50-180 deg; mixed pixels at the silhouette
+  // pull it in), axis median 0.001 / max 0.01 deg, every nominal size right.
+  EXPECT_LE(Median(e.radius_mm), 1.5);
+  EXPECT_LE(Max(e.radius_mm), 2.5);
+  EXPECT_LE(Median(e.axis_deg), 0.1);
+  EXPECT_LE(Max(e.axis_deg), 0.3);
+  EXPECT_GE(e.nominal_right, e.found * 9 / 10);
+}
+
+// The same cylinders, bit for bit, single-threaded as with every core.
+TEST(CylinderDetectionRack, DeterministicAndIndependentOfThreads) {
+  const Rack& rack = ScannedRack(3);
+  ASSERT_FALSE(rack.cloud.empty());
+  const auto& all_cores = DetectedOn(rack);
+  CylinderDetectionOptions one;
+  one.threads = 1;
+  auto single = DetectCylinders(rack.cloud, *rack.tree, rack.scale, {}, one);
+  ASSERT_TRUE(single.ok()) << single.error().ToString();
+  ASSERT_EQ(single->size(), all_cores.size());
+  for (size_t k = 0; k < all_cores.size(); ++k) {
+    EXPECT_EQ((*single)[k].cylinder.point, all_cores[k].cylinder.point);
+    EXPECT_EQ((*single)[k].cylinder.direction, all_cores[k].cylinder.direction);
+    EXPECT_EQ((*single)[k].cylinder.radius, all_cores[k].cylinder.radius);
+    EXPECT_EQ((*single)[k].inliers, all_cores[k].inliers);
+    EXPECT_EQ((*single)[k].start_t, all_cores[k].start_t);
+  }
 }
 
 }  // namespace
