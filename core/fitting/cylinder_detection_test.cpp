@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -175,17 +176,6 @@ RackOutcome Evaluate(const Rack& rack, const std::vector<DetectedCylinder>& foun
     for (const auto& d : found) {
       if (Matches(d, p.axis, p.length)) hits.push_back(&d);
     }
-    if (hits.empty()) {
-      std::vector<double> dev; double tmin=1e9,tmax=-1e9;
-      for (uint32_t i = 0; i < cloud.size(); ++i) if (cloud.object_ids()[i] == p.object->id) {
-        Vector3d q = cloud.positions()[i].cast<double>() - p.axis.point; Vector3d rad = q - q.dot(p.axis.direction)*p.axis.direction;
-        Vector3d n = cloud.normals()[i].cast<double>();
-        dev.push_back(std::acos(std::min(1.0, std::abs(n.normalized().dot(rad.normalized()))))*180/kPi);
-        tmin = std::min(tmin, q.dot(p.axis.direction)); tmax = std::max(tmax, q.dot(p.axis.direction));
-      }
-      std::sort(dev.begin(), dev.end());
-      std::fprintf(stderr, "MISSED %s at %.2f %.2f %.2f dir %.2f %.2f %.2f t %.2f..%.2f normal dev median %.1f p80 %.1f\n", p.object->name.c_str(), p.axis.point.x(), p.axis.point.y(), p.axis.point.z(), p.axis.direction.x(), p.axis.direction.y(), p.axis.direction.z(), tmin, tmax, dev[dev.size()/2], dev[dev.size()*8/10]);
-    }
     if (hits.size() != 1) {
       ++(hits.empty() ? e.missed : e.duplicated);
       e.notes.push_back((hits.empty() ? "missed " : "duplicated ") + p.object->name + " (NPS " +
@@ -244,7 +234,6 @@ TEST(CylinderDetectionRack, EveryWellSeenPipeOnceNoneOnPlanesOrFittings) {
   const auto& found = DetectedOn(rack, &report);
   const RackOutcome e = Evaluate(rack, found, 1500);
   Record(e, report, found.size());
-  std::fprintf(stderr, "TIMES normals %.2f (%zu) sampling %.2f extraction %.2f finishing %.2f; %zu candidates %zu planes %zu rejected\n", report.normals_seconds, report.normals_reestimated, report.sampling_seconds, report.extraction_seconds, report.finishing_seconds, report.candidates, report.planes, report.rejected);
   std::string notes;
   for (const auto& n : e.notes) notes += n + "\n";
   EXPECT_GE(e.pipes, 12) << notes;
@@ -297,6 +286,248 @@ TEST(CylinderDetectionRack, DeterministicAndIndependentOfThreads) {
     EXPECT_EQ((*single)[k].inliers, all_cores[k].inliers);
     EXPECT_EQ((*single)[k].start_t, all_cores[k].start_t);
   }
+}
+
+// --- Small generated scenes (no scan): exact truth, fast ------------------
+
+SampleSpec Spec(uint64_t seed, double outliers = 0.0) {
+  SampleSpec s;
+  s.spacing = 0.006;
+  s.noise = 0.001;
+  s.outliers = outliers;
+  s.seed = seed;
+  return s;
+}
+
+void Append(PointCloud& cloud, const std::vector<Eigen::Vector3f>& pts) {
+  cloud.positions().insert(cloud.positions().end(), pts.begin(), pts.end());
+}
+
+struct Scene {
+  PointCloud cloud;
+  std::unique_ptr<KdTree> tree;
+  CloudScale scale;
+};
+
+Scene Prepared(PointCloud cloud) {
+  Scene s;
+  s.cloud = std::move(cloud);
+  s.tree = std::make_unique<KdTree>(s.cloud.positions());
+  s.scale = EstimateCloudScale(s.cloud, *s.tree).value();
+  return s;
+}
+
+// Two pipes in front of a wall above a floor, an elbow (quarter torus) on
+// its own, 3 % outliers; the cloud has no normals (the detection estimates them).
+const Scene& PipesWallFloorElbow() {
+  static const Scene scene = [] {
+    PointCloud cloud;
+    Append(cloud, CylinderPoints(Vector3d(0, 0, 1.0), Vector3d::UnitX(), 0.0572, 3.0, 0.0, kPi, Spec(1, 0.03)));
+    Append(cloud, CylinderPoints(Vector3d(0, 0.25, 1.5), Vector3d(1, 0, 0.02).normalized(), 0.1095, 3.0, 0.0, kPi,
+                                 Spec(2, 0.03)));
+    SampleSpec coarse = Spec(3);
+    coarse.spacing = 0.012;  // walls need no more, and keep the test fast
+    Append(cloud, PlanePoints(Vector3d(0, 0.6, 1.5), Vector3d::UnitY(), 1.5, coarse));
+    coarse.seed = 4;
+    Append(cloud, PlanePoints(Vector3d(0, 0, 0), Vector3d::UnitZ(), 1.5, coarse));
+    Append(cloud, fitting_testing::TorusPoints(Vector3d(-1.0, -0.8, 0.8), 0.15, 0.0445, 0.0, 0.5 * kPi, -0.5 * kPi,
+                                               0.5 * kPi, Spec(5)));
+    return Prepared(std::move(cloud));
+  }();
+  return scene;
+}
+
+TEST(CylinderDetection, TwoPipesBesideAWallAFloorAndAnElbow) {
+  const Scene& s = PipesWallFloorElbow();
+  CylinderDetectionReport report;
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, {}, {}, &report);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  ASSERT_EQ(r->size(), 2u);
+  EXPECT_GE(report.planes, 2u);  // the wall and the floor were claimed by planes
+  const Cylinder small{Vector3d(0, 0, 1.0), Vector3d::UnitX(), 0.0572};
+  const Cylinder large{Vector3d(0, 0.25, 1.5), Vector3d(1, 0, 0.02).normalized(), 0.1095};
+  for (const auto& d : *r) {
+    const Cylinder& truth = d.cylinder.radius < 0.08 ? small : large;
+    EXPECT_NEAR(d.cylinder.radius, truth.radius, 0.0005);
+    EXPECT_LT(AxisAngleDeg(d.cylinder.direction, truth.direction), 0.1);
+    EXPECT_LT(DistanceToAxis(truth, d.cylinder.point), 0.001);
+    // Trimmed to the 3 m it was sampled on.
+    EXPECT_NEAR(d.end_t - d.start_t, 3.0, 0.03);
+    EXPECT_TRUE(d.verdict.confident) << d.verdict.reason;
+    EXPECT_LT(d.rms, 0.002);
+  }
+  EXPECT_NE(std::abs((*r)[0].cylinder.radius - (*r)[1].cylinder.radius), 0.0);
+}
+
+TEST(CylinderDetection, SameResultForTheSameSeedAndAnyThreadCount) {
+  const Scene& s = PipesWallFloorElbow();
+  CylinderDetectionOptions one, four;
+  one.threads = 1;
+  four.threads = 4;
+  auto a = DetectCylinders(s.cloud, *s.tree, s.scale, {}, one);
+  auto b = DetectCylinders(s.cloud, *s.tree, s.scale, {}, four);
+  auto c = DetectCylinders(s.cloud, *s.tree, s.scale, {}, four);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  ASSERT_EQ(a->size(), b->size());
+  ASSERT_EQ(b->size(), c->size());
+  for (size_t k = 0; k < a->size(); ++k) {
+    EXPECT_EQ((*a)[k].cylinder.point, (*b)[k].cylinder.point);
+    EXPECT_EQ((*a)[k].cylinder.radius, (*b)[k].cylinder.radius);
+    EXPECT_EQ((*a)[k].inliers, (*b)[k].inliers);
+    EXPECT_EQ((*b)[k].inliers, (*c)[k].inliers);
+  }
+}
+
+// A region: only the points of the small pipe (and the wall around it).
+TEST(CylinderDetection, ARegionLimitsTheSearch) {
+  const Scene& s = PipesWallFloorElbow();
+  std::vector<uint32_t> region;
+  for (uint32_t i = 0; i < s.cloud.size(); ++i) {
+    const Eigen::Vector3f& p = s.cloud.positions()[i];
+    if (p.z() > 0.85f && p.z() < 1.15f && p.y() < 0.1f) region.push_back(i);
+  }
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, region);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  ASSERT_EQ(r->size(), 1u);
+  EXPECT_NEAR((*r)[0].cylinder.radius, 0.0572, 0.0005);
+  for (uint32_t i : (*r)[0].inliers) EXPECT_TRUE(std::binary_search(region.begin(), region.end(), i));
+}
+
+// A pipe whose middle is hidden (a column in front) comes back as one
+// cylinder with two segments, not as two cylinders.
+TEST(CylinderDetection, APipeCutInTwoByAShadowIsOneCylinder) {
+  const Vector3d dir = Vector3d(1, 0.2, 0).normalized();
+  PointCloud cloud;
+  Append(cloud, CylinderPoints(Vector3d::Zero(), dir, 0.0445, 2.0, 0.0, kPi, Spec(6)));
+  Append(cloud, CylinderPoints(Vector3d::Zero() + 2.6 * dir, dir, 0.0445, 2.0, 0.0, kPi, Spec(7)));
+  const Scene s = Prepared(std::move(cloud));
+  CylinderDetectionReport report;
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, {}, {}, &report);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  ASSERT_EQ(r->size(), 1u) << "merged " << report.merged;
+  const DetectedCylinder& d = (*r)[0];
+  EXPECT_NEAR(d.cylinder.radius, 0.0445, 0.0005);
+  ASSERT_EQ(d.segments.size(), 2u);
+  EXPECT_NEAR(d.segments[0].end - d.segments[0].start, 2.0, 0.03);
+  EXPECT_NEAR(d.segments[1].start - d.segments[0].end, 0.6, 0.03);
+  EXPECT_NEAR(d.end_t - d.start_t, 4.6, 0.05);
+}
+
+TEST(CylinderDetection, OnePlaneGivesNoCylinder) {
+  PointCloud cloud;
+  SampleSpec coarse = Spec(8, 0.05);
+  coarse.spacing = 0.012;
+  Append(cloud, PlanePoints(Vector3d(1, 2, 0.5), Vector3d(0.1, 0.2, 1).normalized(), 1.5, coarse));
+  const Scene s = Prepared(std::move(cloud));
+  CylinderDetectionReport report;
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, {}, {}, &report);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_TRUE(r->empty());
+  EXPECT_GE(report.planes, 1u);
+}
+
+// An elbow alone: bent, so no straight cylinder comes back for it.
+TEST(CylinderDetection, AnElbowAloneGivesNoStraightPipe) {
+  PointCloud cloud;
+  Append(cloud, fitting_testing::TorusPoints(Vector3d::Zero(), 0.1715, 0.0572, 0.0, 0.5 * kPi, -0.5 * kPi, 0.5 * kPi,
+                                             Spec(9)));
+  const Scene s = Prepared(std::move(cloud));
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  for (const auto& d : *r) EXPECT_LT(d.end_t - d.start_t, 0.15) << "r " << d.cylinder.radius;
+  EXPECT_TRUE(r->empty());
+}
+
+TEST(CylinderDetection, TooFewPointsGiveNoCylinder) {
+  PointCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.positions().emplace_back(0.01f * i, 0.0f, 0.0f);
+  cloud.positions().emplace_back(0.0f, 0.01f, 0.0f);
+  const KdTree tree(cloud.positions());
+  auto r = DetectCylinders(cloud, tree, CloudScale{0.01, 0.001, 50});
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_TRUE(r->empty());
+}
+
+TEST(CylinderDetection, BadInputIsATypedErrorNamingTheProblem) {
+  const Scene& s = PipesWallFloorElbow();
+  PointCloud empty;
+  const KdTree empty_tree(empty.positions());
+  auto r = DetectCylinders(empty, empty_tree, s.scale);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidData);
+  EXPECT_NE(r.error().message.find("empty"), std::string::npos);
+
+  PointCloud nan = s.cloud;
+  nan.positions()[7] = Eigen::Vector3f(NAN, 0, 0);
+  const KdTree nan_tree(nan.positions());
+  r = DetectCylinders(nan, nan_tree, s.scale);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidData);
+  EXPECT_NE(r.error().message.find("point 7"), std::string::npos) << r.error().message;
+
+  const uint32_t outside[] = {1, 2, 999999999};
+  r = DetectCylinders(s.cloud, *s.tree, s.scale, outside);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidData);
+  EXPECT_NE(r.error().message.find("999999999"), std::string::npos);
+
+  r = DetectCylinders(s.cloud, empty_tree, s.scale);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("tree"), std::string::npos);
+  r = DetectCylinders(s.cloud, *s.tree, CloudScale{0.0, 0.001, 1});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("scale.spacing"), std::string::npos);
+  r = DetectCylinders(s.cloud, *s.tree, CloudScale{0.005, NAN, 1});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("scale.noise"), std::string::npos);
+
+  struct Case {
+    const char* field;
+    void (*set)(CylinderDetectionOptions&);
+  };
+  const Case cases[] = {
+      {"min_radius_m", [](CylinderDetectionOptions& o) { o.min_radius_m = -1; }},
+      {"max_radius_m", [](CylinderDetectionOptions& o) { o.max_radius_m = NAN; }},
+      {"min_radius_m", [](CylinderDetectionOptions& o) { o.min_radius_m = 0.5, o.max_radius_m = 0.1; }},
+      {"min_inliers", [](CylinderDetectionOptions& o) { o.min_inliers = 3; }},
+      {"distance_threshold_m", [](CylinderDetectionOptions& o) { o.distance_threshold_m = 2; }},
+      {"normal_threshold_deg", [](CylinderDetectionOptions& o) { o.normal_threshold_deg = 0; }},
+      {"normal_threshold_deg", [](CylinderDetectionOptions& o) { o.normal_threshold_deg = 95; }},
+      {"connectivity_m", [](CylinderDetectionOptions& o) { o.connectivity_m = -0.1; }},
+      {"miss_probability", [](CylinderDetectionOptions& o) { o.miss_probability = 0; }},
+      {"min_length_m", [](CylinderDetectionOptions& o) { o.min_length_m = INFINITY; }},
+      {"min_arc_deg", [](CylinderDetectionOptions& o) { o.min_arc_deg = 400; }},
+      {"max_bend_deg", [](CylinderDetectionOptions& o) { o.max_bend_deg = 0; }},
+      {"gap_threshold_m", [](CylinderDetectionOptions& o) { o.gap_threshold_m = 0; }},
+      {"max_cylinders", [](CylinderDetectionOptions& o) { o.max_cylinders = 0; }},
+      {"max_candidates", [](CylinderDetectionOptions& o) { o.max_candidates = 10; }},
+  };
+  for (const auto& c : cases) {
+    CylinderDetectionOptions o;
+    c.set(o);
+    r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, o);
+    ASSERT_FALSE(r.ok()) << c.field;
+    EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument) << c.field;
+    EXPECT_NE(r.error().message.find(c.field), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(CylinderDetection, CancellationStopsWithKCancelled) {
+  const Scene& s = PipesWallFloorElbow();
+  int calls = 0;
+  Progress cancel([&](std::string_view, double) { return ++calls < 3; }, std::chrono::milliseconds(0));
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, {}, cancel);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kCancelled);
+}
+
+TEST(CylinderDetection, MaxCylindersStopsEarly) {
+  const Scene& s = PipesWallFloorElbow();
+  CylinderDetectionOptions o;
+  o.max_cylinders = 1;
+  auto r = DetectCylinders(s.cloud, *s.tree, s.scale, {}, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->size(), 1u);
 }
 
 }  // namespace
