@@ -3,10 +3,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "core/common/parallel_for.h"
 #include "core/segmentation/spatial_blocks.h"
@@ -25,6 +30,8 @@ constexpr float kSlack = 1e-4f;
 constexpr float kMinRadius = 1e-18f;
 // Rings around a block's centre that candidates are sorted into.
 constexpr size_t kRings = 16;
+// Floats a SIMD register holds (SSE2, part of every x86-64).
+constexpr size_t kLanes = 4;
 
 // (squared distance, candidate slot) as one integer: non-negative floats
 // order as their bits do, so keys order by distance, then slot, and are
@@ -74,9 +81,12 @@ uint64_t KthSmallest(uint64_t* work, uint64_t* spare, size_t n, size_t k) {
 struct Scratch {
   std::vector<uint32_t> idx;    // the block's candidates (point indices)
   std::vector<float> d2;        // tree search output
-  std::vector<float> x, y, z;   // candidate positions, one array a coordinate
+  std::vector<float> x, y, z;   // candidate positions, one array a coordinate, padded to kLanes
   std::vector<float> dist;      // squared distances to the current point
-  std::vector<uint64_t> keys, work, spare;  // keys within the bound; selection scratch
+  std::vector<uint64_t> inner_bits, between_bits;  // candidate j is bit j % 64 of word j / 64
+  std::vector<float> between_dist;                 // the candidates between the bounds:
+  std::vector<uint32_t> between_slot;              // distances and slots
+  std::vector<uint64_t> work, spare;  // selection scratch
   std::vector<uint32_t> chosen;
   std::vector<std::pair<uint32_t, uint32_t>> ties;  // (rank, index)
   float previous_centre_kth = 0.0f;  // of the thread's previous block; 0 = none yet
@@ -85,22 +95,53 @@ struct Scratch {
   std::array<uint32_t, kRings> ring_end{};
 };
 
+// Squared distances from p to candidates [0, m) (rounded up to kLanes; the
+// padding is infinitely far) as nanoflann's L2_Simple_Adaptor computes them,
+// and bit masks of those below inner_sq and of those in [inner_sq, bound_sq].
+void DistancesAndMasks(const Eigen::Vector3f& p, float inner_sq, float bound_sq, size_t m, Scratch& s) {
+  const size_t words = (m + 63) / 64;
+  s.inner_bits.assign(words, 0);
+  s.between_bits.assign(words, 0);
+#ifdef __SSE2__
+  const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
+  const __m128 inner = _mm_set1_ps(inner_sq), bound = _mm_set1_ps(bound_sq);
+  for (size_t j = 0; j < m; j += kLanes) {
+    const __m128 dx = _mm_sub_ps(px, _mm_loadu_ps(&s.x[j]));
+    const __m128 dy = _mm_sub_ps(py, _mm_loadu_ps(&s.y[j]));
+    const __m128 dz = _mm_sub_ps(pz, _mm_loadu_ps(&s.z[j]));
+    const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    _mm_storeu_ps(&s.dist[j], d);
+    const auto in = static_cast<uint64_t>(_mm_movemask_ps(_mm_cmplt_ps(d, inner)));
+    const auto between =
+        static_cast<uint64_t>(_mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(d, inner), _mm_cmple_ps(d, bound))));
+    s.inner_bits[j / 64] |= in << (j % 64);
+    s.between_bits[j / 64] |= between << (j % 64);
+  }
+#else
+  for (size_t j = 0; j < m; ++j) {
+    const float dx = p.x() - s.x[j], dy = p.y() - s.y[j], dz = p.z() - s.z[j];
+    const float d = dx * dx + dy * dy + dz * dz;
+    s.dist[j] = d;
+    s.inner_bits[j / 64] |= uint64_t{d < inner_sq} << (j % 64);
+    s.between_bits[j / 64] |= uint64_t{d >= inner_sq && d <= bound_sq} << (j % 64);
+  }
+#endif
+}
+
 // Scanner grids give exact float ties at the k-th distance. Which of the
 // tied candidates make the list must not depend on the order of the points
 // or of the tree search: those of lowest rank (index when no ranks) do.
-// Redoes the choice of the `need` nearest among keys[0, count) into
-// s.chosen[first, first + need) when kth ties with a key left out.
-void ResolveTiesByRank(std::span<const uint32_t> rank, uint64_t kth, size_t count, size_t first, size_t need,
+// Redoes the choice of the `need` nearest among the `between` candidates
+// into s.chosen[first, first + need) when the k-th distance is tied.
+void ResolveTiesByRank(std::span<const uint32_t> rank, float kth, size_t between, size_t first, size_t need,
                        Scratch& s) {
-  const uint32_t tied = DistanceBits(kth);
   size_t chosen = first;
   s.ties.clear();
-  for (size_t j = 0; j < count; ++j) {
-    const uint64_t key = s.keys[j];
-    const uint32_t index = s.idx[Slot(key)];
-    if (DistanceBits(key) < tied) {
+  for (size_t j = 0; j < between; ++j) {
+    const uint32_t index = s.idx[s.between_slot[j]];
+    if (s.between_dist[j] < kth) {
       s.chosen[chosen++] = index;
-    } else if (DistanceBits(key) == tied) {
+    } else if (s.between_dist[j] == kth) {
       s.ties.push_back({rank.empty() ? index : rank[index], index});
     }
   }
@@ -116,33 +157,34 @@ void ResolveTiesByRank(std::span<const uint32_t> rank, uint64_t kth, size_t coun
 // then asks the tree).
 bool SelectNearest(const Eigen::Vector3f& p, float inner_sq, float bound_sq, size_t k, size_t m,
                    std::span<const uint32_t> rank, Scratch& s, float& kth_sq) {
-  for (size_t j = 0; j < m; ++j) {  // as nanoflann's L2_Simple_Adaptor computes it
-    const float dx = p.x() - s.x[j], dy = p.y() - s.y[j], dz = p.z() - s.z[j];
-    s.dist[j] = dx * dx + dy * dy + dz * dz;
-  }
+  DistancesAndMasks(p, inner_sq, bound_sq, m, s);
   size_t inner = 0, between = 0;
-  for (size_t j = 0; j < m; ++j) {  // branch-free: both sets, each in slot order
-    const float d = s.dist[j];
-    s.chosen[inner] = s.idx[j];
-    s.keys[between] = Key(d, static_cast<uint32_t>(j));
-    inner += d < inner_sq;
-    between += (d >= inner_sq) & (d <= bound_sq);
+  for (size_t w = 0; w < s.inner_bits.size(); ++w) {
+    for (uint64_t bits = s.inner_bits[w]; bits != 0; bits &= bits - 1) {
+      s.chosen[inner++] = s.idx[w * 64 + static_cast<size_t>(std::countr_zero(bits))];
+    }
+    for (uint64_t bits = s.between_bits[w]; bits != 0; bits &= bits - 1) {
+      const size_t j = w * 64 + static_cast<size_t>(std::countr_zero(bits));
+      s.between_dist[between] = s.dist[j];
+      s.between_slot[between++] = static_cast<uint32_t>(j);
+    }
   }
   if (inner >= k || inner + between < k) return false;
   const size_t need = k - inner;
-  std::copy(s.keys.begin(), s.keys.begin() + static_cast<std::ptrdiff_t>(between), s.work.begin());
-  const uint64_t kth = KthSmallest(s.work.data(), s.spare.data(), between, need);
+  for (size_t j = 0; j < between; ++j) s.work[j] = Key(s.between_dist[j], s.between_slot[j]);
+  const uint64_t kth_key = KthSmallest(s.work.data(), s.spare.data(), between, need);
+  const uint32_t kth_bits = DistanceBits(kth_key), kth_slot = Slot(kth_key);
+  std::memcpy(&kth_sq, &kth_bits, sizeof kth_sq);
   size_t chosen = inner;
   bool tie_left_out = false;
-  for (size_t j = 0; j < between; ++j) {
-    const uint64_t key = s.keys[j];
-    s.chosen[chosen] = s.idx[Slot(key)];
-    chosen += key <= kth;
-    tie_left_out |= key > kth && DistanceBits(key) == DistanceBits(kth);
+  for (size_t j = 0; j < between; ++j) {  // keys up to the k-th: (distance, slot) <= kth's
+    const float d = s.between_dist[j];
+    const bool tied = d == kth_sq;
+    s.chosen[chosen] = s.idx[s.between_slot[j]];
+    chosen += (d < kth_sq) | (tied & (s.between_slot[j] <= kth_slot));
+    tie_left_out |= tied & (s.between_slot[j] > kth_slot);
   }
-  if (tie_left_out) ResolveTiesByRank(rank, kth, between, inner, need, s);
-  const uint32_t bits = DistanceBits(kth);
-  std::memcpy(&kth_sq, &bits, sizeof kth_sq);
+  if (tie_left_out) ResolveTiesByRank(rank, kth_sq, between, inner, need, s);
   return true;
 }
 
@@ -161,9 +203,14 @@ void SortIntoRings(std::span<const Eigen::Vector3f> points, float ring_scale, Sc
   }
   for (size_t r = 1; r <= kRings; ++r) start[r] += start[r - 1];
   for (size_t r = 0; r < kRings; ++r) s.ring_end[r] = start[r + 1];
-  for (auto* v : {&s.x, &s.y, &s.z, &s.dist}) v->resize(m);
+  // Padded to whole lanes with far-away points that no bound admits.
+  const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
+  for (auto* v : {&s.x, &s.y, &s.z}) v->assign(padded, std::numeric_limits<float>::max());
+  s.dist.resize(padded);
   s.sorted_idx.resize(m);
-  s.chosen.resize(m);
+  for (auto* v : {&s.chosen, &s.between_slot}) v->resize(padded);
+  s.between_dist.resize(padded);
+  for (auto* v : {&s.work, &s.spare}) v->resize(std::max(padded, v->size()));
   for (size_t j = 0; j < m; ++j) {
     const uint32_t at = start[s.ring[j]]++;
     const uint32_t c = s.idx[j];
@@ -188,7 +235,7 @@ float GatherCandidates(const KdTree& tree, const Eigen::Vector3f& centre, float 
     tree.Radius(centre, radius, s.idx, s.d2);
     const size_t m = s.idx.size();
     if (m >= k) {
-      for (auto* v : {&s.keys, &s.work, &s.spare}) v->resize(std::max(m, v->size()));
+      for (auto* v : {&s.work, &s.spare}) v->resize(std::max(m, v->size()));
       for (size_t j = 0; j < m; ++j) s.work[j] = Key(s.d2[j], static_cast<uint32_t>(j));
       const uint32_t bits = DistanceBits(KthSmallest(s.work.data(), s.spare.data(), m, k));
       float kth_sq;
@@ -216,7 +263,6 @@ float GatherCandidates(const KdTree& tree, const Eigen::Vector3f& centre, float 
   const float centre_kth = std::sqrt(s.d2.back());
   radius_needed = std::max((centre_kth + 2.0f * extent) * (1.0f + kSlack), kMinRadius);
   tree.Radius(centre, radius_needed, s.idx, s.d2);
-  for (auto* v : {&s.keys, &s.work, &s.spare}) v->resize(std::max(s.idx.size(), v->size()));
   s.previous_centre_kth = centre_kth;
   return centre_kth;
 }
