@@ -139,6 +139,14 @@ Result<LocalSurface> FitLocalSurface(const KdTree& tree, const Eigen::Vector3d& 
       break;
     radius /= 1.5;
   }
+  // Sparse places (a pipe's underside seen at grazing incidence, a scan
+  // line's gap): grow the base until it holds enough points, twice at most,
+  // so that empty space stays "too few points".
+  for (int grow = 0; grow < 2 && options.base_radius == 0.0; ++grow) {
+    const CurvatureFit probe = FitCurvatureAt(tree, pick, radius, noise, options.max_points, options.min_points);
+    if (probe.valid || probe.points >= static_cast<size_t>(options.min_points) || 1.5 * radius > options.max_radius) break;
+    radius *= 1.5;
+  }
   for (int i = 0; i < options.scales; ++i, radius *= 1.5) {
     if (radius > options.max_radius * (1 + 1e-9)) break;
     CurvatureFit fit = FitCurvatureAt(tree, pick, radius, noise, options.max_points, options.min_points);

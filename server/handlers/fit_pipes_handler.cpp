@@ -121,6 +121,33 @@ class PipeFitter {
   const SnapOptions& snap_;
 };
 
+// A plant is built to one sizing standard, but near-equal sizes of two
+// standards (NPS 5, OD 141.3 mm, and DN 125, OD 139.7 mm) are closer than
+// a scan's radius bias. Without a site catalog or standards named by the
+// client, the standard most confident pipes snap to is taken as the
+// site's, and every pipe within tolerance of a size of it snaps there.
+// Returns the standard when it changed any pipe's size.
+std::optional<std::string> PreferSiteStandard(std::vector<FittedPipe>& pipes, const SnapOptions& snap) {
+  if (!snap.standards.empty() || snap.site_catalog != nullptr) return std::nullopt;
+  std::map<std::string, int> votes;
+  for (const FittedPipe& pipe : pipes)
+    if (pipe.has_fit && pipe.verdict.confident && pipe.snap.snapped()) ++votes[pipe.snap.size->standard];
+  if (votes.size() < 2) return std::nullopt;
+  const auto best = std::max_element(votes.begin(), votes.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  SnapOptions site = snap;
+  site.standards = {best->first};
+  bool changed = false;
+  for (FittedPipe& pipe : pipes) {
+    if (!pipe.has_fit || (pipe.snap.snapped() && pipe.snap.size->standard == best->first)) continue;
+    auto resnapped = SnapToCatalog(pipe.fit.cylinder.radius, site);
+    if (!resnapped.ok() || !resnapped->snapped()) continue;
+    pipe.snap = *resnapped;
+    changed = true;
+  }
+  return changed ? std::optional<std::string>(best->first) : std::nullopt;
+}
+
 std::string Describe(const FittedPipe& pipe) {
   if (!pipe.has_fit) return fmt::format("{}: {}", pipe.id, pipe.verdict.reason);
   const std::string size = pipe.snap.snapped() ? pipe.snap.size->standard + " " + pipe.snap.size->nominal : "unsnapped";
@@ -186,6 +213,10 @@ Status FitPipesHandler::Run(jobs::JobContext& context) {
     Note(context, pipe->verdict.confident ? storage::MessageLevel::kInfo : storage::MessageLevel::kWarning,
          Describe(*pipe));
     pipes.push_back(std::move(*pipe));
+  }
+  if (auto standard = PreferSiteStandard(pipes, snap)) {
+    Note(context, storage::MessageLevel::kInfo,
+         "sizes snapped to " + *standard + ", the standard most pipes match (name standards or a site catalog to choose)");
   }
   if (!progress.Update("write", 0.9)) return Cancelled("write");
   return WriteFitPipesOutputs(context, *prepared, *input, pipes, progress.Sub(0.9, 1.0));
