@@ -199,6 +199,7 @@ void Run(const SiteOptions& options, int threads, size_t max_objects) {
              options.length_m, options.pipes, site.stations, site.step_deg, site.cloud.size(), site.scan_s,
              site.pipes.size(), clicks);
   const double rss_input = ProcStatusMiB("VmRSS");
+  const double peak_before = ProcStatusMiB("VmHWM");  // the scene generator's
   const size_t input_points = site.cloud.size();
   const PreparedSite prepared = PrepareLikeFitPipes(std::move(site.cloud), threads);
   const double rss_prepared = ProcStatusMiB("VmRSS");
@@ -214,9 +215,9 @@ void Run(const SiteOptions& options, int threads, size_t max_objects) {
   fmt::print("| total | {:.2f} |\n", prepared.total_s());
   fmt::print("\nmemory: RSS {:.0f} MiB with the {:.1f} M input points, {:.0f} MiB after preparation "
              "({:.0f} bytes/point: cloud with normals, curvature, labels, k-d tree, regions); peak {:.0f} MiB "
-             "(scene generation included)\n",
+             "before preparation (scene generation), {:.0f} MiB after\n",
              rss_input, input_points / 1e6, rss_prepared, rss_prepared * 1048576.0 / prepared.cloud.size(),
-             ProcStatusMiB("VmHWM"));
+             peak_before, ProcStatusMiB("VmHWM"));
 
   Latencies one, two;
   size_t objects = 0;
