@@ -9,6 +9,7 @@
 #include "core/catalog/catalog_reader.h"
 #include "core/fitting/multi_pick_pipe.h"
 #include "core/fitting/pick_fit.h"
+#include "server/handlers/automatic_pipes.h"
 #include "server/handlers/fit_pipes_outputs.h"
 #include "server/handlers/fitted_pipe.h"
 #include "server/handlers/fitting_preparation.h"
@@ -162,11 +163,6 @@ Status FitPipesHandler::Run(jobs::JobContext& context) {
   auto request = ParseJobRequest(context.job());
   if (!request.ok()) return request.error();
   const v1::FitPipesParams& params = request->params().fit_pipes();
-  if (request->seeds_size() == 0) {
-    return MakeError(ErrorCode::kFailedPrecondition,
-                     "fit_pipes: automatic mode (no seed picks) is not in this build yet; give one OBJECT seed "
-                     "group per pipe");
-  }
   auto input = ResolveJobInput(context.store(), context.blobs(), request->inputs(0), "inputs[0]");
   if (!input.ok()) return input.error();
   if (input->kind && *input->kind != storage::DatasetKind::kPointCloud) {
@@ -201,8 +197,17 @@ Status FitPipesHandler::Run(jobs::JobContext& context) {
                        ? fmt::format(", {} near-duplicates removed", prepared->duplicates_removed)
                        : ""));
 
-  PipeFitter fitter(context, *prepared, params, snap);
   std::vector<FittedPipe> pipes;
+  if (request->seeds_size() == 0) {
+    // Automatic mode: every cylinder in the cloud.
+    if (!progress.Update("detect cylinders", 0.6)) return Cancelled("detect cylinders");
+    auto detected = DetectPipes(*prepared, params, snap, context.threads(), progress.Sub(0.6, 0.9));
+    if (!detected.ok()) return detected.error();
+    pipes = std::move(*detected);
+    Note(context, storage::MessageLevel::kInfo, fmt::format("automatic mode: {} cylinders found", pipes.size()));
+    for (const FittedPipe& pipe : pipes) Note(context, storage::MessageLevel::kInfo, Describe(pipe));
+  }
+  PipeFitter fitter(context, *prepared, params, snap);
   const int groups = request->seeds_size();
   for (int g = 0; g < groups; ++g) {
     const double from = 0.6 + 0.3 * g / groups;

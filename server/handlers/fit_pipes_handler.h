@@ -7,8 +7,8 @@
 // inliers.ply. A pick that is not on a pipe gives a verdict with the reason
 // instead of a cylinder.
 //
-// Automatic mode (no seeds) is not in this build yet: such a job fails with
-// a message saying so.
+// Automatic mode (no seeds): every cylinder in the cloud
+// (automatic_pipes.h), reported, snapped and trimmed the same way.
 #pragma once
 
 #include "server/jobs/job_handler.h"

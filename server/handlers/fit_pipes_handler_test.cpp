@@ -279,19 +279,74 @@ TEST_F(FitPipesHandlerTest, PicksOnARackGiveEachPipeItsSizeAndAxisAndTheWallIsRe
   ExpectSecondJobReusesThePreparation(request);
 }
 
-TEST_F(FitPipesHandlerTest, AutomaticModeIsRefusedWithAReasonUntilItLands) {
+// Automatic mode on the rack: every straight pipe found once (no second
+// cylinder of another radius on it), each with its size, none on the wall
+// or the floor, and the same artifacts as for picks.
+TEST_F(FitPipesHandlerTest, AutomaticModeFindsEveryRackPipeOnceAndNothingOnTheWall) {
+  const RackScan& rack = Rack();
+  const std::string dataset = AddCloudDataset(rack.cloud, "rack", "rack.ply");
+  v1::SubmitJobRequest request;
+  request.set_type(v1::JOB_TYPE_FIT_PIPES);
+  request.add_inputs()->set_dataset_id(dataset);
+  std::string job;
+  json report;
+  ASSERT_NO_FATAL_FAILURE(RunAndReadReport(request, &job, &report));
+  std::map<int32_t, int> found;  // truth pipe id -> detections on its axis
+  int elsewhere = 0;
+  for (const auto& pipe : report.at("pipes")) {
+    if (pipe.at("radius").is_null()) continue;
+    const Eigen::Vector3d start(pipe.at("start")[0], pipe.at("start")[1], pipe.at("start")[2]);
+    const Eigen::Vector3d end(pipe.at("end")[0], pipe.at("end")[1], pipe.at("end")[2]);
+    const Eigen::Vector3d dir(pipe.at("direction")[0], pipe.at("direction")[1], pipe.at("direction")[2]);
+    const double radius = pipe.at("radius");
+    // Every truth pipe on this axis it covers half of (a run joined by a
+    // flange is two truth objects on one axis, and one detection may span both).
+    const synth::ObjectTruth* on = nullptr;
+    for (const auto& object : rack.truth.objects) {
+      if (object.type != synth::ObjectType::kPipe || !object.cylinder) continue;
+      const auto& c = *object.cylinder;
+      const Cylinder truth{c.axis_point, c.direction, c.radius};
+      if (AxisAngleDeg(dir, c.direction) > 2.0 || DistanceToAxis(truth, start) > 0.02 ||
+          std::abs(radius - c.radius) > 0.005)
+        continue;
+      const double a = AxisParameter(truth, start), b = AxisParameter(truth, end);
+      const double overlap = std::min(std::max(a, b), c.length) - std::max(std::min(a, b), 0.0);
+      if (overlap < 0.5 * c.length) continue;
+      on = &object;
+      ++found[object.id];
+    }
+    if (on == nullptr) {
+      ++elsewhere;
+      ADD_FAILURE() << "a cylinder on no straight pipe: " << pipe.dump();
+      continue;
+    }
+    EXPECT_NEAR(radius, on->cylinder->radius, 0.003) << pipe.dump();
+  }
+  int long_pipes = 0;
+  for (const auto& object : rack.truth.objects) {
+    if (object.type != synth::ObjectType::kPipe || !object.cylinder || object.cylinder->length < 2.0) continue;
+    ++long_pipes;
+    EXPECT_EQ(found[object.id], 1) << object.name;
+  }
+  EXPECT_GE(long_pipes, 3);
+  EXPECT_EQ(elsewhere, 0);
+  EXPECT_TRUE(HasMessage(job, "automatic mode"));
+  EXPECT_TRUE(Artifact(job, "pipes.step").has_value());
+  EXPECT_TRUE(Artifact(job, "pipes.ifc").has_value());
+}
+
+TEST_F(FitPipesHandlerTest, AutomaticModeOnAPlaneFindsNoPipe) {
   PointCloud cloud = asbuilt::fitting_testing::ToCloud(
       asbuilt::fitting_testing::PlanePoints({0, 0, 0}, Eigen::Vector3d::UnitZ(), 0.5, {}));
   const std::string dataset = AddCloudDataset(cloud, "plane", "plane.ply");
   v1::SubmitJobRequest request;
   request.set_type(v1::JOB_TYPE_FIT_PIPES);
   request.add_inputs()->set_dataset_id(dataset);
-  const std::string job = QueueJob(request, "", "fit_pipes");
-  FitPipesHandler handler;
-  const Status st = RunJob(handler, job);
-  ASSERT_FALSE(st.ok());
-  EXPECT_EQ(st.error().code, ErrorCode::kFailedPrecondition);
-  EXPECT_NE(st.error().message.find("automatic mode"), std::string::npos);
+  std::string job;
+  json report;
+  ASSERT_NO_FATAL_FAILURE(RunAndReadReport(request, &job, &report));
+  EXPECT_TRUE(report.at("pipes").empty()) << report.dump();
+  EXPECT_FALSE(Artifact(job, "pipes.step").has_value());
 }
 
 }  // namespace
