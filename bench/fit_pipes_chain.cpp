@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
+#include <string>
 
 #include "core/geometry/duplicate_removal.h"
 #include "core/segmentation/surface_preparation.h"
@@ -62,6 +63,23 @@ PreparedSite PrepareLikeFitPipes(PointCloud input, int threads) {
   site.scale = *scale;
   site.scale_s = SecondsSince(start);
   return site;
+}
+
+void PreferMajorityStandard(std::span<SnapResult* const> snaps) {
+  std::map<std::string, int> votes;
+  for (const SnapResult* snap : snaps) {
+    if (snap->snapped()) ++votes[snap->size->standard];
+  }
+  if (votes.size() < 2) return;
+  const auto best = std::max_element(votes.begin(), votes.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  SnapOptions site;
+  site.standards = {best->first};
+  for (SnapResult* snap : snaps) {
+    if (snap->snapped() && snap->size->standard == best->first) continue;
+    auto resnapped = SnapToCatalog(snap->fitted_radius_m, site);
+    if (resnapped.ok() && resnapped->snapped()) *snap = *resnapped;
+  }
 }
 
 std::vector<uint32_t> RegionOfSections(const PreparedSite& site, std::span<const PickSection> sections) {

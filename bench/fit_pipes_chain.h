@@ -54,6 +54,12 @@ struct ObjectFit {
 // default parameters. Exits with a message on an error (not a verdict).
 ObjectFit FitObjectLikeFitPipes(const PreparedSite& site, std::span<const Eigen::Vector3d> picks);
 
+// The job's last step over all objects (fit_pipes_handler.cpp
+// PreferSiteStandard, default snapping only): the standard most snapped
+// pipes snap to is taken as the site's, and every other pipe with a size of
+// it within tolerance is snapped there. `snaps` are the confident pipes'.
+void PreferMajorityStandard(std::span<SnapResult* const> snaps);
+
 // The job's choice of region: the region most of the sections' band points
 // lie in; empty when none.
 std::vector<uint32_t> RegionOfSections(const PreparedSite& site, std::span<const PickSection> sections);

@@ -24,6 +24,8 @@
 // A second part repeats the conditions of issue 4's PCL reference figure
 // (isolated generated pipes, 1-3 mm noise, half of them half-occluded, 10 %
 // outliers) with the same chain and the same PCL call (--isolated pipes).
+// Nominal sizes: SnapToCatalog of the fitted radius, then, as the job does,
+// every pipe of a scene to the standard most of them snap to.
 // Errors are against the synth truth; the region columns say how much of
 // the pipe the picked region holds and how much of it is the pipe (synth
 // object ids). Ratios > 1 mean ours is better.
@@ -123,6 +125,7 @@ std::vector<uint32_t> RegionAtClicks(const PreparedSite& site, std::span<const E
 struct Outcome {
   bool fitted = false;
   double radius_mm = NAN, axis_deg = NAN, offset_mm = NAN;  // errors against the truth
+  SnapResult snap;  // of the fitted radius, then to the scene's majority standard as the job does
   bool nominal_right = false;
   double ms = 0.0;  // whether it fitted or not
 };
@@ -133,8 +136,7 @@ Outcome Compare(const TruthPipe& truth, const Cylinder& fit) {
   o.radius_mm = std::abs(fit.radius - truth.axis.radius) * 1e3;
   o.axis_deg = AxisAngleDeg(fit.direction, truth.axis.direction);
   o.offset_mm = DistanceToAxis(fit, AxisPoint(truth.axis, 0.5 * truth.length)) * 1e3;
-  auto snap = SnapToCatalog(fit.radius);
-  o.nominal_right = snap.ok() && snap->snapped() && snap->size->nominal == truth.nominal;
+  if (auto snap = SnapToCatalog(fit.radius); snap.ok()) o.snap = *snap;
   return o;
 }
 
@@ -185,6 +187,22 @@ Row FitBoth(const std::string& scene, const PreparedSite& site, const TruthPipe&
   if (pcl.found) row.pcl = Compare(truth, Cylinder{pcl.point, pcl.direction, pcl.radius});
   row.pcl.ms = (pcl.normals_seconds + pcl.fit_seconds) * 1e3;
   return row;
+}
+
+// The job snaps every confident pipe of a dataset to the standard most of
+// them snap to; the same rule for both methods, then the nominal check.
+void SnapLikeTheJob(std::span<Row> scene_rows) {
+  for (Outcome Row::*method : {&Row::ours, &Row::pcl}) {
+    std::vector<SnapResult*> snaps;
+    for (Row& r : scene_rows) {
+      if ((r.*method).fitted) snaps.push_back(&(r.*method).snap);
+    }
+    PreferMajorityStandard(snaps);
+    for (Row& r : scene_rows) {
+      const Outcome& o = r.*method;
+      (r.*method).nominal_right = o.fitted && o.snap.snapped() && o.snap.size->nominal == r.nominal;
+    }
+  }
 }
 
 std::string Cell(const Outcome& o, double Outcome::*field, int precision) {
@@ -256,7 +274,9 @@ std::vector<Row> RackRows(const std::vector<uint64_t>& seeds, double step_deg, i
                seed, points, pipes.size(), site.scale.noise * 1e3, site.scale.spacing * 1e3,
                pcl_options.distance_threshold_m * 1e3, pcl_options.min_radius_m * 1e3,
                pcl_options.max_radius_m * 1e3);
+    const size_t first = rows.size();
     for (const auto& pipe : pipes) rows.push_back(FitBoth(fmt::format("rack {}", seed), site, pipe, pcl_options));
+    SnapLikeTheJob(std::span(rows).subspan(first));
   }
   return rows;
 }
@@ -340,7 +360,10 @@ void Run(const std::vector<uint64_t>& seeds, double step_deg, int isolated, int 
                isolated);
     std::vector<Row> rows;
     const auto sizes = SpreadSizes(isolated);
-    for (size_t k = 0; k < sizes.size(); ++k) rows.push_back(IsolatedRow(static_cast<int>(k), *sizes[k], threads));
+    for (size_t k = 0; k < sizes.size(); ++k) {
+      rows.push_back(IsolatedRow(static_cast<int>(k), *sizes[k], threads));
+      SnapLikeTheJob(std::span(rows).last(1));  // each pipe is its own dataset
+    }
     PrintTable(rows);
   }
   fmt::print("\nAsBuilt time: FitPick per click + region + FitMultiPickPipe (preparation once per dataset, not "
