@@ -19,6 +19,37 @@ namespace {
 constexpr int kMaxGrowRounds = 8;
 constexpr double kSettledRadiusM = 1e-4;
 constexpr double kSettledAxisM = 1e-4;
+// The refinement runs over at most this many of the grown points, evenly
+// strided: a long pipe in a dense scan grows to 10^5..10^6 points, and
+// Ceres over all of them costs seconds for no better cylinder (the radius
+// error from 20 000 points at 2 mm noise is ~0.02 mm). Inliers, RMS and
+// extent are then taken over every grown point.
+constexpr size_t kMaxRefinePoints = 20000;
+
+std::vector<uint32_t> Strided(const std::vector<uint32_t>& points, size_t at_most) {
+  if (points.size() <= at_most) return points;
+  const size_t step = (points.size() + at_most - 1) / at_most;
+  std::vector<uint32_t> out;
+  out.reserve(points.size() / step + 1);
+  for (size_t i = 0; i < points.size(); i += step) out.push_back(points[i]);
+  return out;
+}
+
+// The fit's inliers, RMS and largest deviation over every grown point, when
+// the refinement saw a strided subset of them.
+void SpreadToAllGrown(const PointCloud& cloud, const std::vector<uint32_t>& grown, double gate, CylinderFit& fit) {
+  if (grown.size() <= kMaxRefinePoints) return;
+  fit.inliers = SelectCylinderInliers(cloud, grown, fit.cylinder, gate);
+  double sum_sq = 0.0, max_dev = 0.0;
+  for (const uint32_t i : fit.inliers) {
+    const double r = SignedSurfaceDistance(fit.cylinder, cloud.positions()[i].cast<double>());
+    sum_sq += r * r;
+    max_dev = std::max(max_dev, std::abs(r));
+  }
+  if (fit.inliers.empty()) return;
+  fit.rms_m = std::sqrt(sum_sq / static_cast<double>(fit.inliers.size()));
+  fit.max_deviation_m = max_dev;
+}
 
 std::string Fixed(double value, int decimals) {
   char buf[64];
@@ -228,7 +259,7 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
       out.verdict = FitVerdict::Refused("too few points on the cylinder (" + std::to_string(out.grown.size()) + ")");
       return out;
     }
-    auto fit = RefineCylinder(cloud, out.grown, c, options.refine);
+    auto fit = RefineCylinder(cloud, Strided(out.grown, kMaxRefinePoints), c, options.refine);
     if (!fit.ok()) {
       if (fit.error().code != ErrorCode::kDegenerate) return fit.error();
       out.verdict = FitVerdict::Refused(fit.error().message);
@@ -241,6 +272,11 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
                          DistanceToAxis(before, c.point) < kSettledAxisM && AxisAngleDeg(before.direction, c.direction) < 0.01;
     if (round >= 2 && settled) break;
   }
+  // The refinement's own inlier gate (cylinder_refine.cpp): 3 sigma, at least 0.5 mm.
+  SpreadToAllGrown(cloud, out.grown,
+                   options.refine.inlier_distance_m > 0.0 ? options.refine.inlier_distance_m
+                                                          : std::max(3.0 * out.fit.noise_sigma_m, 5e-4),
+                   out.fit);
   out.verdict = FitVerdict::Pipe();
   return out;
 }
