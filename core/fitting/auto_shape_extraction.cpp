@@ -35,9 +35,9 @@ CylinderRefineOptions RefineOptions(const DetectionContext& ctx, bool final_fit)
   // distance alone (see ExtractCylinder).
   o.max_normal_angle_deg = ctx.cloud->has_normals() && !final_fit ? ctx.settings.normal_deg : 0.0;
   o.rounds = final_fit ? 3 : 1;
-  o.max_iterations = final_fit ? 50 : 20;
+  o.max_iterations = final_fit ? 50 : 10;
   // 3000 points know the radius to ~0.05 mm; more only costs time.
-  o.max_solver_points = final_fit ? 3000 : 1000;
+  o.max_solver_points = final_fit ? 3000 : 500;
   o.min_inliers = kMinFitPoints;
   return o;
 }

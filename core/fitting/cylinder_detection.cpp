@@ -84,7 +84,7 @@ Status ValidateInput(const PointCloud& cloud, const KdTree& tree, const CloudSca
 DetectionSettings Derive(const CylinderDetectionOptions& o, const CloudScale& scale) {
   DetectionSettings s;
   s.noise = scale.noise;
-  s.min_radius = o.min_radius_m > 0.0 ? o.min_radius_m : std::max(2.0 * scale.spacing, 0.005);
+  s.min_radius = o.min_radius_m > 0.0 ? o.min_radius_m : std::max(scale.spacing, 0.005);
   s.max_radius = o.max_radius_m > 0.0 ? o.max_radius_m : std::max(kDefaultMaxRadiusM, 2.0 * s.min_radius);
   s.distance = o.distance_threshold_m > 0.0 ? o.distance_threshold_m : std::max(3.0 * scale.noise, 0.001);
   s.normal_deg = o.normal_threshold_deg;
@@ -298,6 +298,7 @@ Result<std::vector<Piece>> RunRansac(DetectionContext& ctx, const CylinderDetect
       Extraction e = chosen.kind == Kind::kPlane ? ExtractPlane(ctx, chosen.plane, chosen.seed, chosen.score)
                                                  : ExtractCylinder(ctx, chosen.cylinder, chosen.seed);
       report.extraction_seconds += SecondsSince(extraction_start);
+      if (chosen.kind == Kind::kPlane) report.plane_extraction_seconds += SecondsSince(extraction_start);
       if (!e.accepted) {
         ctx.Mark(e.points, no_seed);
         ++(chosen.kind == Kind::kCylinder ? report.rejected : report.plane_rejected);

@@ -46,7 +46,8 @@ namespace asbuilt {
 
 struct CylinderDetectionOptions {
   // Radius range of the cylinders sought (m). 0 = derived: min_radius_m =
-  // max(2 x spacing, 5 mm) (fewer points across cannot tell a radius),
+  // max(spacing, 5 mm) (the median spacing: a pipe near the scanner is
+  // sampled finer; fewer points across cannot tell a radius),
   // max_radius_m = 0.7 m (NPS 48 is 0.61 m). Within (0, 5] m, min < max.
   double min_radius_m = 0.0;
   double max_radius_m = 0.0;
@@ -108,7 +109,8 @@ struct CylinderDetectionReport {
   size_t normals_reestimated = 0;   // points whose normal was re-estimated (auto_normals.h)
   double normals_seconds = 0.0;
   double sampling_seconds = 0.0;  // drawing and scoring candidates
-  double extraction_seconds = 0.0;  // extracting, refining and checking shapes
+  double extraction_seconds = 0.0;  // extracting, refining and checking shapes (planes included)
+  double plane_extraction_seconds = 0.0;  // of which planes
   double finishing_seconds = 0.0;   // merging and trimming
   double distance_threshold_m = 0.0, min_radius_m = 0.0, max_radius_m = 0.0;  // as used
   uint32_t min_inliers = 0;
