@@ -36,7 +36,9 @@ CylinderRefineOptions RefineOptions(const DetectionContext& ctx, bool final_fit)
   o.max_normal_angle_deg = ctx.cloud->has_normals() && !final_fit ? ctx.settings.normal_deg : 0.0;
   o.rounds = final_fit ? 3 : 1;
   o.max_iterations = final_fit ? 50 : 10;
-  // 3000 points know the radius to ~0.05 mm; more only costs time.
+  // 3000 points for the last fit: all 20000 of a pipe were measured to be no
+  // better (the radius errors left are systematic: narrow seen arcs, mixed
+  // pixels at the silhouette), only slower.
   o.max_solver_points = final_fit ? 3000 : 500;
   o.min_inliers = kMinFitPoints;
   return o;
@@ -363,14 +365,16 @@ Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate, uint3
     out.reason = PlaneProblem(ctx, out.points);
     if (!out.reason.empty()) return out;
   }
-  std::vector<uint32_t> piece =
-      LargestPlaneComponent(ctx.positions, GatherNearPlane(ctx, candidate, s.distance), candidate, s.cell);
-  if (piece.size() >= 3) {
+  // One scan of the cloud, with the plane refitted to the local piece
+  // (half a metre of it fixes the plane far better than three points).
+  AutoPlane plane = candidate;
+  if (out.points.size() >= 3) {
     Eigen::Matrix3d axes;
     Eigen::Vector3d mean;
-    const AutoPlane refit = PcaPlane(ctx, piece, axes, mean);
-    piece = LargestPlaneComponent(ctx.positions, GatherNearPlane(ctx, refit, s.distance), refit, s.cell);
+    plane = PcaPlane(ctx, out.points, axes, mean);
   }
+  std::vector<uint32_t> piece =
+      LargestPlaneComponent(ctx.positions, GatherNearPlane(ctx, plane, s.distance), plane, s.cell);
   out.points = piece;
   if (piece.size() < s.min_inliers) {
     out.reason = "only " + std::to_string(piece.size()) + " points";

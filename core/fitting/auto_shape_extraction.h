@@ -89,7 +89,7 @@ Extraction ExtractCylinder(DetectionContext& ctx, const Cylinder& candidate, uin
 // A winning plane candidate seeded at `seed` with an estimated `score`:
 // first checked on its connected piece within 0.5 m of the seed (cheap:
 // most losing candidates are scattered points or a strip of a pipe), then
-// its largest connected piece over the cloud, refitted once; accepted when
+// refitted to that piece, then its largest connected piece over the cloud; accepted when
 // it has min_inliers points, is at least 10 cm wide and does not curve (a
 // strip along a large pipe fits a tangent plane).
 Extraction ExtractPlane(DetectionContext& ctx, const AutoPlane& candidate, uint32_t seed, double score);

@@ -22,7 +22,7 @@ namespace asbuilt {
 namespace {
 
 constexpr int kLevels = 4;               // neighbourhood sizes minimal sets are drawn at
-constexpr double kSampleFactor = 4.0;    // chance of a shape's seed drawing a good set, as 1/x
+constexpr double kSampleFactor = 2.0;    // chance of a shape's seed drawing a good set, as 1/x
 constexpr size_t kBatch = 512;           // samples drawn between extraction attempts
 constexpr size_t kScoreSubset = 100000;  // scoring subset size on large clouds
 constexpr double kMinPairAngleDeg = 5.0;  // two normals closer than this do not fix an axis
@@ -170,11 +170,13 @@ double Score(const Sampler& s, const Candidate& c, std::vector<uint32_t>& idx, s
   return static_cast<double>(n) * s.scoring.rate;
 }
 
-// The live point nearest q other than `not1`/`not2`, or UINT32_MAX.
+// The live point of the scoring set nearest q other than `not1`/`not2`, or
+// UINT32_MAX (the scoring set's tree is the smaller one to search).
 uint32_t NearestLive(const Sampler& s, const Eigen::Vector3d& q, uint32_t not1, uint32_t not2,
                      std::vector<uint32_t>& idx, std::vector<float>& d2) {
-  s.ctx.tree->Knn(q.cast<float>(), 6, idx, d2);
-  for (uint32_t i : idx) {
+  s.scoring.tree->Knn(q.cast<float>(), 6, idx, d2);
+  for (uint32_t k : idx) {
+    const uint32_t i = s.scoring.index[k];
     if (i != not1 && i != not2 && (s.ctx.flags[i] & (kLive | kActive)) == (kLive | kActive)) return i;
   }
   return UINT32_MAX;

@@ -259,11 +259,11 @@ TEST(CylinderDetectionRack, RadiusAxisAndNominalSizeAgainstTruth) {
   const RackOutcome e = Evaluate(rack, found, 1500);
   Record(e, report, found.size());
   ASSERT_GE(e.found, 12);
-  // Measured (docs/algorithms-fitting-auto.md): radius median 1.1 mm / max
-  // 2.9 mm, the max on a pipe the scan sees over a 48 deg arc only (the
-  // radius of so narrow an arc is poorly determined; mixed pixels at the
-  // silhouette pull it in); axis median 0.001 / max 0.01 deg; 13 of 14
-  // nominal sizes right.
+  // Measured (docs/algorithms-fitting-auto.md): radius median 0.69 mm / max
+  // 1.7 mm, axis median 0.002 / max 0.01 deg, 14 of 14 nominal sizes right.
+  // Small changes of the detection moved the max between 1.4 and 3.7 mm:
+  // the worst pipes are seen over 48-80 deg arcs only, whose radius is
+  // poorly determined (mixed pixels at the silhouette pull it in).
   EXPECT_LE(Median(e.radius_mm), 1.5);
   EXPECT_LE(Max(e.radius_mm), 4.0);
   EXPECT_LE(Median(e.axis_deg), 0.1);
