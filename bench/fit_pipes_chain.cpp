@@ -82,20 +82,6 @@ void PreferMajorityStandard(std::span<SnapResult* const> snaps) {
   }
 }
 
-std::vector<uint32_t> RegionOfSections(const PreparedSite& site, std::span<const PickSection> sections) {
-  std::map<int32_t, size_t> votes;
-  const auto& labels = site.cloud.labels();
-  for (const auto& s : sections) {
-    for (uint32_t i : s.band) {
-      if (i < labels.size() && labels[i] >= 0) ++votes[labels[i]];
-    }
-  }
-  if (votes.empty()) return {};
-  const auto best = std::max_element(votes.begin(), votes.end(),
-                                     [](const auto& a, const auto& b) { return a.second < b.second; });
-  return site.regions[static_cast<size_t>(best->first)];
-}
-
 namespace {
 
 // FitPick for each pick; the job keeps the picks that give a cylinder and
@@ -127,10 +113,11 @@ ObjectFit FitObjectLikeFitPipes(const PreparedSite& site, std::span<const Eigen:
   if (out.sections.empty()) return out;
 
   start = Clock::now();
-  out.region = RegionOfSections(site, out.sections);
-  auto joined = FitMultiPickPipe(site.cloud, out.sections, out.region);
+  // As the job: grown along the axis through the tree (no region).
+  auto joined = FitMultiPickPipe(site.cloud, *site.tree, out.sections);
   out.multi_s = SecondsSince(start);
   if (!joined.ok()) Fail("FitMultiPickPipe", joined.error());
+  out.region = joined->grown;  // what the fit grew over: the picked region PCL gets too
   out.verdict = joined->verdict;
   if (!joined->verdict.confident && joined->verdict.refused()) return out;
   out.fit = std::move(joined->fit);

@@ -40,7 +40,7 @@ PreparedSite PrepareLikeFitPipes(PointCloud input, int threads);
 struct ObjectFit {
   FitVerdict verdict;                 // the object's verdict, as report.json gives it
   std::vector<PickSection> sections;  // the confident-or-flagged picks' sections
-  std::vector<uint32_t> region;       // the region the fit grew in (empty = whole cloud)
+  std::vector<uint32_t> region;       // the points the fit grew over (the picked region)
   bool has_fit = false;
   CylinderFit fit;
   SnapResult snap;
@@ -49,8 +49,8 @@ struct ObjectFit {
   double total_s() const { return picks_s + multi_s + snap_s + trim_s; }
 };
 
-// FitPick per pick (local coordinates) -> the region most band points lie
-// in -> FitMultiPickPipe -> SnapToCatalog -> TrimCylinder, with the job's
+// FitPick per pick (local coordinates) -> FitMultiPickPipe grown along the
+// axis through the tree -> SnapToCatalog -> TrimCylinder, with the job's
 // default parameters. Exits with a message on an error (not a verdict).
 ObjectFit FitObjectLikeFitPipes(const PreparedSite& site, std::span<const Eigen::Vector3d> picks);
 
@@ -60,8 +60,5 @@ ObjectFit FitObjectLikeFitPipes(const PreparedSite& site, std::span<const Eigen:
 // it within tolerance is snapped there. `snaps` are the confident pipes'.
 void PreferMajorityStandard(std::span<SnapResult* const> snaps);
 
-// The job's choice of region: the region most of the sections' band points
-// lie in; empty when none.
-std::vector<uint32_t> RegionOfSections(const PreparedSite& site, std::span<const PickSection> sections);
 
 }  // namespace asbuilt::bench

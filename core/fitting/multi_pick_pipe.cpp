@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -188,8 +189,8 @@ FitVerdict CommonCylinder(const PointCloud& cloud, std::span<const PickSection> 
 // Region points near the cylinder whose axial projections connect (no gap
 // over the threshold) to one of the picks' section centres.
 std::vector<uint32_t> Grow(const PointCloud& cloud, std::span<const uint32_t> region, std::span<const PickSection> picks,
-                           const Cylinder& c, double gate, double gap) {
-  const std::vector<uint32_t> near = SelectCylinderInliers(cloud, region, c, gate);
+                           const Cylinder& c, double gate, double gap, double normal_deg = 0.0) {
+  const std::vector<uint32_t> near = SelectCylinderInliers(cloud, region, c, gate, normal_deg);
   if (near.empty()) return {};
   TrimOptions trim;
   trim.gap_threshold_m = gap;
@@ -230,21 +231,61 @@ double BandNoise(const PointCloud& cloud, std::span<const PickSection> picks, Cy
   return 1.4826 * *mid;
 }
 
-}  // namespace
+// The points within `gate` of the cylinder's surface, found by ball queries
+// stepped along its axis: over the picks' span, then outwards while the
+// pipe goes on (no gap over `gap` without a point on the surface), so the
+// cost follows the pipe's own points, not the cloud's size.
+std::vector<uint32_t> AlongAxis(const PointCloud& cloud, const KdTree& tree, std::span<const PickSection> picks,
+                                const Cylinder& c, double gate, double gap, bool outwards) {
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  for (const auto& pick : picks) {
+    const double t = AxisParameter(c, pick.section.point);
+    t0 = std::min(t0, t);
+    t1 = std::max(t1, t);
+  }
+  const double step = std::clamp(c.radius, 0.02, 0.25);
+  const float ball = static_cast<float>(std::hypot(c.radius + gate, 0.5 * step));
+  std::vector<uint32_t> out, idx;
+  std::vector<float> d2;
+  // Slab k covers t in [t0 + (k - 0.5) step, t0 + (k + 0.5) step): each point lands in one.
+  auto slab = [&](long k) {
+    const double centre = t0 + static_cast<double>(k) * step;
+    tree.Radius(AxisPoint(c, centre).cast<float>(), ball, idx, d2);
+    size_t hits = 0;
+    for (const uint32_t i : idx) {
+      const Eigen::Vector3d p = cloud.positions()[i].cast<double>();
+      const double dt = AxisParameter(c, p) - centre;
+      if (dt < -0.5 * step || dt >= 0.5 * step || !(std::abs(SignedSurfaceDistance(c, p)) <= gate)) continue;
+      out.push_back(i);
+      ++hits;
+    }
+    return hits;
+  };
+  constexpr long kMaxSlabs = 200000;  // 50 km at the largest step: a bound, not a limit met
+  const long inner = static_cast<long>(std::ceil((t1 - t0) / step));
+  for (long k = 0; k <= inner; ++k) slab(k);
+  const long empty_run = static_cast<long>(std::ceil(gap / step)) + 1;
+  for (int dir : {1, -1}) {
+    if (!outwards) {  // the picks' span and one slab either side
+      slab(dir > 0 ? inner + 1 : -1);
+      continue;
+    }
+    long since_hit = 0;
+    for (long k = dir > 0 ? inner + 1 : -1; since_hit <= empty_run && std::abs(k) < kMaxSlabs; k += dir)
+      since_hit = slab(k) > 0 ? 0 : since_hit + 1;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
-Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const PickSection> picks,
-                                       std::span<const uint32_t> region, const MultiPickOptions& options) {
-  if (Status s = Validate(cloud, picks, region, options); !s) return s.error();
+// Grow and refine (see the header) with `candidates(cylinder, gate)` giving
+// the points the growth may take.
+template <typename Candidates>
+Result<MultiPickPipe> GrowAndRefine(const PointCloud& cloud, std::span<const PickSection> picks,
+                                    const MultiPickOptions& options, double normal_deg, Candidates&& candidates) {
   MultiPickPipe out;
   out.verdict = CommonCylinder(cloud, picks, options, out.initial);
   if (!out.verdict.confident) return out;
-
-  std::vector<uint32_t> whole;
-  if (region.empty()) {
-    whole.resize(cloud.size());
-    std::iota(whole.begin(), whole.end(), 0u);
-    region = whole;
-  }
   Cylinder c = out.initial;
   const double noise = BandNoise(cloud, picks, c);
   double gate = options.grow_distance_m > 0.0 ? options.grow_distance_m : std::max(3.0 * noise, 0.005);
@@ -254,7 +295,9 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
   const double first_gate = options.grow_distance_m > 0.0 ? gate : std::max(gate, std::min(0.25 * c.radius, 0.03));
   for (int round = 0; round < kMaxGrowRounds; ++round) {
     const Cylinder before = c;
-    out.grown = Grow(cloud, region, picks, c, round == 0 ? first_gate : gate, options.gap_threshold_m);
+    const double g = round == 0 ? first_gate : gate;
+    const std::vector<uint32_t> near = candidates(c, g, round > 0);
+    out.grown = Grow(cloud, near, picks, c, g, options.gap_threshold_m, normal_deg);
     if (out.grown.size() < options.refine.min_inliers) {
       out.verdict = FitVerdict::Refused("too few points on the cylinder (" + std::to_string(out.grown.size()) + ")");
       return out;
@@ -279,6 +322,37 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
                    out.fit);
   out.verdict = FitVerdict::Pipe();
   return out;
+}
+
+}  // namespace
+
+Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const PickSection> picks,
+                                       std::span<const uint32_t> region, const MultiPickOptions& options) {
+  if (Status s = Validate(cloud, picks, region, options); !s) return s.error();
+  std::vector<uint32_t> whole;
+  if (region.empty()) {
+    whole.resize(cloud.size());
+    std::iota(whole.begin(), whole.end(), 0u);
+    region = whole;
+  }
+  return GrowAndRefine(cloud, picks, options, 0.0, [&](const Cylinder&, double, bool) {
+    return std::vector<uint32_t>(region.begin(), region.end());
+  });
+}
+
+Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tree, std::span<const PickSection> picks,
+                                       const MultiPickOptions& options) {
+  if (Status s = Validate(cloud, picks, {}, options); !s) return s.error();
+  if (tree.size() != cloud.size()) return MakeError(ErrorCode::kInvalidArgument, "tree: not built on this cloud");
+  // Without a region to keep other surfaces out, a grown point's normal
+  // must also face the axis (where the cloud has normals): a beam face or a
+  // shoe touching the pipe along a line passes the distance gate, not this.
+  constexpr double kGrowNormalDeg = 25.0;
+  // The first, wide-gated round stays near the picks: along the axis a wide
+  // gate would step over a reducer onto the next, larger pipe of the line.
+  return GrowAndRefine(cloud, picks, options, kGrowNormalDeg, [&](const Cylinder& c, double gate, bool outwards) {
+    return AlongAxis(cloud, tree, picks, c, gate, options.gap_threshold_m, outwards);
+  });
 }
 
 }  // namespace asbuilt

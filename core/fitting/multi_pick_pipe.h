@@ -29,6 +29,7 @@
 #include "core/fitting/cylinder.h"
 #include "core/fitting/cylinder_refine.h"
 #include "core/fitting/fit_verdict.h"
+#include "core/geometry/kdtree.h"
 
 namespace asbuilt {
 
@@ -70,5 +71,15 @@ struct MultiPickPipe {
 // are a verdict, not an error.
 Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const PickSection> picks,
                                        std::span<const uint32_t> region, const MultiPickOptions& options = {});
+
+// The same without a region: the growth follows the axis through `tree`
+// (built on cloud.positions(); kInvalidArgument otherwise), taking the
+// points within the gate of the cylinder's surface found by ball queries
+// stepped along the axis from the picks outwards until a gap longer than
+// gap_threshold_m. The cost follows the pipe's own points, not the cloud's
+// (the region form scans its whole region every round), and a pipe that a
+// coarse segmentation split into several regions is still grown whole.
+Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tree, std::span<const PickSection> picks,
+                                       const MultiPickOptions& options = {});
 
 }  // namespace asbuilt

@@ -305,7 +305,7 @@ std::vector<PickSection> FitPicksOn(const RackScan& rack, const synth::ObjectTru
   return picks;
 }
 
-void FitRack(uint64_t seed, bool per_pick_fit, RackErrors& e) {
+void FitRack(uint64_t seed, bool per_pick_fit, RackErrors& e, bool along_axis = false) {
   const RackScan& rack = ScannedRack(seed);
   ASSERT_FALSE(rack.cloud.empty()) << "rack " << seed << " did not build or scan";
   const PointCloud& cloud = rack.cloud;
@@ -326,7 +326,7 @@ void FitRack(uint64_t seed, bool per_pick_fit, RackErrors& e) {
       continue;
     }
     ++e.pipes;
-    auto r = FitMultiPickPipe(cloud, picks, RegionOf(cloud, object));
+    auto r = along_axis ? FitMultiPickPipe(cloud, *rack.tree, picks) : FitMultiPickPipe(cloud, picks, RegionOf(cloud, object));
     ASSERT_TRUE(r.ok()) << r.error().ToString();
     if (!r->verdict.confident) {
       ++e.refused;
@@ -416,6 +416,33 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
   EXPECT_LE(Max(e.radius_mm), 4.0);
   EXPECT_LE(Median(e.axis_deg), 0.1);
   EXPECT_LE(Max(e.axis_deg), 0.1);
+}
+
+// As the fit_pipes job runs it: per-pick sections, and growth along the
+// axis through the k-d tree (normals facing the axis) instead of inside a
+// region from the truth. Measured: 16 pipes, 1 refused (two picks' radii
+// disagree), 15/16 nominal, radius median 0.49 mm / max 1.11 mm, axis
+// median 0.001 deg / max 0.05 deg, open ends median 8.5 mm / max 17 mm.
+TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
+  RackErrors e;
+  FitRack(3, true, e, true);
+  RecordProperty("pipes", e.pipes);
+  RecordProperty("refused", e.refused);
+  RecordProperty("nominal_right", e.nominal_right);
+  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
+  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
+  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
+  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
+  RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
+  RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
+  EXPECT_GE(e.pipes, 15);
+  EXPECT_LE(e.refused, 1);
+  EXPECT_GE(e.nominal_right, e.pipes - 1);
+  EXPECT_LE(Median(e.radius_mm), 0.5);
+  EXPECT_LE(Max(e.radius_mm), 2.0);
+  EXPECT_LE(Median(e.axis_deg), 0.1);
+  EXPECT_LE(Max(e.axis_deg), 0.2);
+  EXPECT_LE(Median(e.open_end_mm), 10.0);
 }
 
 }  // namespace

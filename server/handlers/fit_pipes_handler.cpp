@@ -48,23 +48,6 @@ TrimOptions TrimFrom(const v1::FitPipesParams& p) {
   return options;
 }
 
-// The region most of the picks' band points lie in: the fit grows inside
-// it (a coarse surface region keeps a pipe apart from the wall it runs
-// along). Empty = the whole cloud, when the bands fall in no region.
-std::vector<uint32_t> RegionOf(const PreparedCloud& prepared, std::span<const PickSection> sections) {
-  std::map<int32_t, size_t> votes;
-  const auto& labels = prepared.cloud.labels();
-  for (const auto& s : sections) {
-    for (uint32_t i : s.band) {
-      if (i < labels.size() && labels[i] >= 0) ++votes[labels[i]];
-    }
-  }
-  if (votes.empty()) return {};
-  const auto best = std::max_element(votes.begin(), votes.end(),
-                                     [](const auto& a, const auto& b) { return a.second < b.second; });
-  return prepared.regions[static_cast<size_t>(best->first)];
-}
-
 class PipeFitter {
  public:
   PipeFitter(jobs::JobContext& context, const PreparedCloud& prepared, const v1::FitPipesParams& params,
@@ -98,8 +81,11 @@ class PipeFitter {
       pipe.verdict.reason = first_refusal.empty() ? "refused: no pick" : first_refusal;
       return pipe;
     }
-    const std::vector<uint32_t> region = RegionOf(prepared_, sections);
-    auto joined = FitMultiPickPipe(prepared_.cloud, sections, region, MultiOptions(params_));
+    // Grown along the axis, not inside one coarse region: region growing
+    // splits a noisy pipe into several regions (a third of the pipe each,
+    // measured by bench/pick_accuracy), and the growth along the axis keeps
+    // other surfaces out by distance and normal.
+    auto joined = FitMultiPickPipe(prepared_.cloud, *prepared_.tree, sections, MultiOptions(params_));
     if (!joined.ok()) return MakeError(joined.error().code, "object " + pipe.id + ": " + joined.error().message);
     pipe.verdict = joined->verdict;
     if (!joined->verdict.confident && joined->verdict.refused()) return pipe;
