@@ -17,15 +17,15 @@ namespace {
 
 // Grow and refine until the cylinder settles (a start far off needs a few
 // rounds: each growth sees more of the pipe), at most this many times.
-constexpr int kMaxGrowRounds = 8;
+constexpr int kMaxGrowRounds = 6;
 constexpr double kSettledRadiusM = 1e-4;
 constexpr double kSettledAxisM = 1e-4;
 // The refinement runs over at most this many of the grown points, evenly
 // strided: a long pipe in a dense scan grows to 10^5..10^6 points, and
 // Ceres over all of them costs seconds for no better cylinder (the radius
-// error from 20 000 points at 2 mm noise is ~0.02 mm). Inliers, RMS and
+// error from 6 000 points at 2 mm noise is ~0.03 mm). Inliers, RMS and
 // extent are then taken over every grown point.
-constexpr size_t kMaxRefinePoints = 20000;
+constexpr size_t kMaxRefinePoints = 6000;
 
 std::vector<uint32_t> Strided(const std::vector<uint32_t>& points, size_t at_most) {
   if (points.size() <= at_most) return points;
@@ -302,7 +302,11 @@ Result<MultiPickPipe> GrowAndRefine(const PointCloud& cloud, std::span<const Pic
       out.verdict = FitVerdict::Refused("too few points on the cylinder (" + std::to_string(out.grown.size()) + ")");
       return out;
     }
-    auto fit = RefineCylinder(cloud, Strided(out.grown, kMaxRefinePoints), c, options.refine);
+    // After the first round the growth itself re-selects the inliers, so
+    // the refinement's own select -> fit rounds would repeat it.
+    CylinderRefineOptions refine = options.refine;
+    if (round > 0) refine.rounds = 2;
+    auto fit = RefineCylinder(cloud, Strided(out.grown, kMaxRefinePoints), c, refine);
     if (!fit.ok()) {
       if (fit.error().code != ErrorCode::kDegenerate) return fit.error();
       out.verdict = FitVerdict::Refused(fit.error().message);
