@@ -3,7 +3,7 @@
 // same k, smoothness, curvature threshold and minimum region size, on the
 // same points in the same order, in one run.
 //
-//   asbuilt-bench-prepare [--points 1000000,5000000] [--threads 2] [--morton] [--only-asbuilt]
+//   asbuilt-bench-prepare [--points 1000000,5000000] [--threads 2] [--repeat 1] [--morton] [--only-asbuilt]
 //
 // The cloud is a generated site (bench_scene.h: a georeferenced pipe rack
 // scanned by the TLS simulator, scan order). The curvature threshold is the
@@ -88,7 +88,10 @@ int main(int argc, char** argv) {
   bool morton = false;
   bool only_asbuilt = false;
   uint64_t seed = 1;
+  int repeat = 1;
   app.add_option("--points", sizes, "cloud sizes")->delimiter(',');
+  app.add_option("--repeat", repeat, "comparisons a size (each prints its table: the spread shows the noise)")
+      ->check(CLI::Range(1, 100));
   app.add_option("--threads", threads, "threads (AsBuilt and PCL's NormalEstimationOMP; RegionGrowing has one)");
   app.add_flag("--morton", morton, "also run on the Morton-sorted cloud");
   app.add_option("--seed", seed, "scene seed");
@@ -98,10 +101,10 @@ int main(int argc, char** argv) {
   fmt::print("# AsBuilt preparation benchmark\n\n{}\n", bench::BenchSceneDescription(true));
   for (const size_t points : sizes) {
     PointCloud cloud = bench::MakeBenchCloud(points, seed, /*georeferenced=*/true);
-    bench::Compare(cloud, threads, "file (scan)", only_asbuilt);
+    for (int r = 0; r < repeat; ++r) bench::Compare(cloud, threads, "file (scan)", only_asbuilt);
     if (morton) {
       if (!SortMorton(cloud).ok()) return 1;
-      bench::Compare(cloud, threads, "Morton-sorted", only_asbuilt);
+      for (int r = 0; r < repeat; ++r) bench::Compare(cloud, threads, "Morton-sorted", only_asbuilt);
     }
   }
   return 0;

@@ -93,6 +93,7 @@ struct Scratch {
   std::vector<uint8_t> ring;
   std::vector<uint32_t> sorted_idx;
   std::array<uint32_t, kRings> ring_end{};
+  std::vector<float> done_x, done_y, done_z, done_kth;  // the block's points done, and their k-th distances
 };
 
 // Squared distances from p to candidates [0, m) (rounded up to kLanes; the
@@ -285,36 +286,53 @@ void BlockNeighbors(std::span<const Eigen::Vector3f> points, const KdTree& tree,
   const float centre_kth = GatherCandidates(tree, centre, extent, k, s, radius);
   const float ring_scale = radius > 0.0f ? static_cast<float>(kRings) / radius : 0.0f;
   SortIntoRings(points, ring_scale, s);
-  // The bound on r_p keeps the selection short: r_p <= |p - c| + r_c, and
-  // r_p <= r_q + |p - q| for the block's previous point q, which lies close
-  // in Z-order (the tighter one).
-  float previous_kth = -1.0f;  // none yet
-  Eigen::Vector3f previous = centre;
+  // Bounds on r_p keep the selection short. Every point q whose k-th
+  // distance r_q is known bounds it on both sides, r_q - |p - q| <= r_p <=
+  // r_q + |p - q|: the centre, and the nearest of the block's points done
+  // before p.
+  s.done_x.clear();
+  s.done_y.clear();
+  s.done_z.clear();
+  s.done_kth.clear();
   for (const uint32_t i : block) {
     const Eigen::Vector3f p = points[i];
-    const float step = (p - previous).norm();
-    const bool chained = previous_kth >= 0.0f;
-    const float from_centre = (p - centre).norm() + centre_kth;
-    const float bound = (chained ? std::min(from_centre, previous_kth + step) : from_centre) * (1.0f + kSlack);
-    // r_p >= r_q - |p - q| as well: what is nearer is in p's list.
-    const float inner = chained ? std::max(previous_kth - step, 0.0f) * (1.0f - kSlack) : 0.0f;
+    const float to_centre = (p - centre).norm();
+    float upper = to_centre + centre_kth, lower = centre_kth - to_centre;
+    float nearest_sq = std::numeric_limits<float>::infinity();
+    size_t nearest = 0;
+    for (size_t q = 0; q < s.done_kth.size(); ++q) {
+      const float dx = p.x() - s.done_x[q], dy = p.y() - s.done_y[q], dz = p.z() - s.done_z[q];
+      const float d = dx * dx + dy * dy + dz * dz;
+      nearest = d < nearest_sq ? q : nearest;
+      nearest_sq = std::min(nearest_sq, d);
+    }
+    if (!s.done_kth.empty()) {
+      const float step = std::sqrt(nearest_sq);
+      upper = std::min(upper, s.done_kth[nearest] + step);
+      lower = std::max(lower, s.done_kth[nearest] - step);
+    }
+    const float bound = upper * (1.0f + kSlack);
+    // What is nearer than the lower bound is in p's list.
+    const float inner = std::max(lower, 0.0f) * (1.0f - kSlack);
     uint32_t* out = lists.indices.data() + static_cast<size_t>(i) * k;
     // p's k nearest lie within |p - c| + r_p of c: the rings up to there.
-    const float reach = ((p - centre).norm() + bound) * (1.0f + kSlack) * ring_scale;
+    const float reach = (to_centre + bound) * (1.0f + kSlack) * ring_scale;
     const size_t prefix = s.ring_end[static_cast<size_t>(std::min(reach, static_cast<float>(kRings - 1)))];
     float kth_sq = 0.0f;
     if (SelectNearest(p, inner * inner, bound * bound, k, prefix, rank, s, kth_sq)) {
       std::copy(s.chosen.begin(), s.chosen.begin() + static_cast<std::ptrdiff_t>(k), out);
-      previous_kth = std::sqrt(kth_sq);
     } else {  // never seen; stays exact should rounding ever defeat the slack
       std::vector<uint32_t> idx;
       std::vector<float> d2;
       tree.Knn(p, static_cast<int>(k), idx, d2);
       idx.resize(k, i);
       std::copy(idx.begin(), idx.end(), out);
-      previous_kth = std::sqrt(d2.back());
+      kth_sq = d2.back();
     }
-    previous = p;
+    s.done_x.push_back(p.x());
+    s.done_y.push_back(p.y());
+    s.done_z.push_back(p.z());
+    s.done_kth.push_back(std::sqrt(kth_sq));
     if (visit) visit(i, {out, k});
   }
 }
@@ -346,7 +364,7 @@ Result<NeighborLists> FindNeighborLists(std::span<const Eigen::Vector3f> points,
   lists.k = static_cast<int>(std::min<size_t>(static_cast<size_t>(options.k), points.size()));
   const size_t k = static_cast<size_t>(lists.k);
   lists.indices.resize(points.size() * k);
-  const SpatialBlocks blocks = MakeSpatialBlocks(points, kBlockPoints);
+  const SpatialBlocks blocks = MakeSpatialBlocks(points, kBlockPoints, options.threads);
   std::vector<Scratch> scratch(static_cast<size_t>(ResolveThreadCount(options.threads)));
   // Each point's list depends only on the points (and ranks), so the lists
   // are the same for any thread count and chunking.

@@ -26,6 +26,8 @@ struct SpatialBlocks {
 
 // The blocks of `points` (finite; fewer than 2^32), max_block >= 1. Points
 // already in Z-order (PrepareSurfaces' working copy) are not re-sorted.
-SpatialBlocks MakeSpatialBlocks(std::span<const Eigen::Vector3f> points, size_t max_block);
+// threads <= 0 = all cores (the codes and the sort); the blocks do not
+// depend on it.
+SpatialBlocks MakeSpatialBlocks(std::span<const Eigen::Vector3f> points, size_t max_block, int threads = 0);
 
 }  // namespace asbuilt

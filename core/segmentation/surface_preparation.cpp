@@ -8,11 +8,11 @@
 #include "core/common/parallel_for.h"
 #include "core/geometry/finite_check.h"
 #include "core/geometry/kdtree.h"
-#include "core/geometry/morton_order.h"
 #include "core/segmentation/curvature_threshold.h"
 #include "core/segmentation/neighbor_lists.h"
 #include "core/segmentation/plane_pca.h"
 #include "core/segmentation/seed_order.h"
+#include "core/segmentation/z_order.h"
 
 namespace asbuilt {
 
@@ -151,10 +151,13 @@ Result<SurfacePreparation> Prepare(PointCloud& cloud, const PointCloud& work, co
 Result<SurfacePreparation> PrepareSurfaces(PointCloud& cloud, const SurfacePreparationOptions& options,
                                            const Progress& progress) {
   if (Status s = CheckInput(cloud, options); !s.ok()) return s.error();
-  const std::vector<uint32_t> order = MortonOrder(cloud);  // work index -> cloud index
+  const int threads = options.regions.threads;
+  const std::vector<uint32_t> order = ComputeZOrder(cloud.positions(), threads).order;  // work -> cloud index
   PointCloud work(cloud.origin());
   work.positions().resize(cloud.size());
-  for (size_t j = 0; j < order.size(); ++j) work.positions()[j] = cloud.positions()[order[j]];
+  ParallelFor(order.size(), 1 << 16, threads, [&](size_t begin, size_t end, int) {
+    for (size_t j = begin; j < end; ++j) work.positions()[j] = cloud.positions()[order[j]];
+  });
   // Leaves of 64: the block radius searches (neighbor_lists.h) return a few
   // hundred points, which larger leaves serve faster (measured 4 % overall).
   const KdTree tree(work.positions(), 64);

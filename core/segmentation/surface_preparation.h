@@ -1,7 +1,7 @@
 // Preparation of a dataset for picking and fitting (issue 4, method step 1):
 // PCA normals with curvature and region growing, sharing one k-nearest
-// search per point (the normals' neighbourhood is the region growing's), in
-// parallel. The estimator is PCL's NormalEstimation one (plane of the k
+// search per point (the normals' neighbourhood is the region growing's; all
+// points' lists found at once by neighbor_lists.h), in parallel. The estimator is PCL's NormalEstimation one (plane of the k
 // nearest, curvature = surface variation), so the regions compare with PCL's
 // NormalEstimationOMP + RegionGrowing on the same parameters.
 #pragma once
