@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -91,6 +92,9 @@ Status Validate(const PointCloud& cloud, std::span<const PickSection> picks, std
   if (!std::isfinite(o.max_angle_deg) || o.max_angle_deg <= 0.0 || o.max_angle_deg > 90.0) {
     return bad("max_angle_deg", "must be in (0, 90]");
   }
+  if (!std::isfinite(o.max_line_angle_deg) || o.max_line_angle_deg <= 0.0 || o.max_line_angle_deg > 90.0) {
+    return bad("max_line_angle_deg", "must be in (0, 90]");
+  }
   if (!std::isfinite(o.gap_threshold_m) || o.gap_threshold_m <= 0.0 || o.gap_threshold_m > 100.0) {
     return bad("gap_threshold", "must be in (0, 100] m");
   }
@@ -162,7 +166,7 @@ FitVerdict CommonCylinder(const PointCloud& cloud, std::span<const PickSection> 
   if (picks.size() >= 2 && spread >= 5.0 * radius) {
     const Eigen::Vector3d line = eig.eigenvectors().col(2).normalized();
     const double angle = AxisAngleDeg(line, gauss);
-    if (angle > o.max_angle_deg) {
+    if (angle > o.max_line_angle_deg) {
       return FitVerdict::Refused("picks are not on one straight pipe (their centres' line is " + Fixed(angle, 1) +
                                  " deg off the axis)");
     }
@@ -178,10 +182,29 @@ FitVerdict CommonCylinder(const PointCloud& cloud, std::span<const PickSection> 
                                  Fixed(off, 3) + " m from the common axis)");
     }
   }
-  const double radius_tol = o.radius_tolerance_m > 0.0 ? o.radius_tolerance_m : std::max(0.15 * radius, 0.005);
-  if (radii.back() - radius > radius_tol || radius - radii.front() > radius_tol) {
-    return FitVerdict::Refused("picks on different pipes (radii " + Fixed(radii.front() * 1e3, 1) + " and " +
-                               Fixed(radii.back() * 1e3, 1) + " mm)");
+  // Each pick's radius measured again around the common axis: the median
+  // distance of its band's points from it. A section seen over a short arc
+  // can be tens of mm off in radius while its points lie on the pipe; two
+  // pipes of one line joined by a reducer still differ here.
+  std::vector<double> measured;
+  for (const auto& pick : picks) {
+    std::vector<double> d;
+    for (const uint32_t i : pick.band) d.push_back(DistanceToAxis(common, cloud.positions()[i].cast<double>()));
+    if (d.size() < 6) {
+      measured.push_back(pick.section.radius);
+      continue;
+    }
+    auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    measured.push_back(*mid);
+  }
+  std::sort(measured.begin(), measured.end());
+  common.radius = measured.size() % 2 ? measured[measured.size() / 2]
+                                      : 0.5 * (measured[measured.size() / 2 - 1] + measured[measured.size() / 2]);
+  const double radius_tol = o.radius_tolerance_m > 0.0 ? o.radius_tolerance_m : std::max(0.15 * common.radius, 0.005);
+  if (measured.back() - common.radius > radius_tol || common.radius - measured.front() > radius_tol) {
+    return FitVerdict::Refused("picks on different pipes (radii " + Fixed(measured.front() * 1e3, 1) + " and " +
+                               Fixed(measured.back() * 1e3, 1) + " mm)");
   }
   return FitVerdict::Pipe();
 }
@@ -344,6 +367,53 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
   });
 }
 
+namespace {
+
+// When the picks disagree: each grown alone, the pipe with the most inliers
+// wins; the picks whose section centre lies on its axis and whose band
+// points lie on its surface are grown together again, the others named.
+template <typename Fit>
+Result<MultiPickPipe> BestSupported(const PointCloud& cloud, std::span<const PickSection> picks,
+                                    const MultiPickOptions& options, const MultiPickPipe& disagreeing, Fit&& fit) {
+  std::optional<MultiPickPipe> best;
+  for (size_t k = 0; k < picks.size(); ++k) {
+    auto alone = fit(picks.subspan(k, 1));
+    if (!alone.ok()) return alone.error();
+    if (alone->verdict.confident && (!best || alone->fit.inliers.size() > best->fit.inliers.size())) best = std::move(*alone);
+  }
+  if (!best) return disagreeing;
+  const Cylinder& c = best->fit.cylinder;
+  const double axis_tol = options.axis_tolerance_m > 0.0 ? options.axis_tolerance_m : std::max(0.5 * c.radius, 0.02);
+  const double gate = std::max(3.0 * best->fit.noise_sigma_m, 0.005);
+  std::vector<PickSection> kept;
+  std::string note;
+  for (size_t k = 0; k < picks.size(); ++k) {
+    size_t on = 0;
+    for (const uint32_t i : picks[k].band) on += std::abs(SignedSurfaceDistance(c, cloud.positions()[i].cast<double>())) <= gate;
+    const bool agrees = DistanceToAxis(c, picks[k].section.point) <= axis_tol && 2 * on >= picks[k].band.size();
+    if (agrees) {
+      kept.push_back(picks[k]);
+    } else {
+      if (!note.empty()) note += "; ";
+      note += "pick " + std::to_string(k) + " left out: its section (radius " + Fixed(picks[k].section.radius * 1e3, 1) +
+              " mm) is not on the pipe the other picks grow (" + disagreeing.verdict.reason + ")";
+    }
+  }
+  if (kept.empty()) return disagreeing;
+  if (kept.size() == picks.size()) {
+    // Every pick lies on the best-supported pipe; only their combination
+    // (e.g. the line through their centres) disagreed: that pipe it is.
+    best->note = "grown from the best-supported pick (" + disagreeing.verdict.reason + ")";
+    return std::move(*best);
+  }
+  auto joined = fit(std::span<const PickSection>(kept));
+  if (!joined.ok() || !joined->verdict.confident) return disagreeing;
+  joined->note = note;
+  return joined;
+}
+
+}  // namespace
+
 Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tree, std::span<const PickSection> picks,
                                        const MultiPickOptions& options) {
   if (Status s = Validate(cloud, picks, {}, options); !s) return s.error();
@@ -354,9 +424,16 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tr
   constexpr double kGrowNormalDeg = 25.0;
   // The first, wide-gated round stays near the picks: along the axis a wide
   // gate would step over a reducer onto the next, larger pipe of the line.
-  return GrowAndRefine(cloud, picks, options, kGrowNormalDeg, [&](const Cylinder& c, double gate, bool outwards) {
-    return AlongAxis(cloud, tree, picks, c, gate, options.gap_threshold_m, outwards);
-  });
+  auto fit = [&](std::span<const PickSection> some) {
+    return GrowAndRefine(cloud, some, options, kGrowNormalDeg, [&](const Cylinder& c, double gate, bool outwards) {
+      return AlongAxis(cloud, tree, some, c, gate, options.gap_threshold_m, outwards);
+    });
+  };
+  auto joined = fit(picks);
+  if (!joined.ok() || joined->verdict.confident || picks.size() < 2 ||
+      joined->verdict.reason.find("picks ") == std::string::npos)
+    return joined;
+  return BestSupported(cloud, picks, options, *joined, fit);
 }
 
 }  // namespace asbuilt

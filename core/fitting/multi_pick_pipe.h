@@ -5,7 +5,10 @@
 // axis runs through the section centres (their principal line when they
 // are spread along the pipe, else through their centroid along the
 // Gauss-map direction of all bands' normals, Σ n nᵀ's smallest
-// eigenvector), the common radius is the median of the section radii.
+// eigenvector), the common radius is the median of the picks' radii
+// measured again around that axis (the median distance of each band's
+// points from it: a section seen over a short arc can be far off in radius
+// while its points lie on the pipe).
 // Picks that cannot be one straight pipe give a verdict that names the
 // problem instead of a cylinder:
 //   "refused: picks disagree on the axis direction (pick 2 is 31.0 deg off)"
@@ -44,7 +47,11 @@ struct MultiPickOptions {
   // Largest |section radius - common radius|; 0 = max(0.15 r, 5 mm).
   double radius_tolerance_m = 0.0;
   // Largest angle between a pick's axis (or the centres' line) and the Gauss-map axis.
-  double max_angle_deg = 10.0;
+  double max_angle_deg = 15.0;
+  // Largest angle between the line through spread-out section centres and
+  // the Gauss-map axis (the centres are mm-accurate, their line is better
+  // than any one pick's axis).
+  double max_line_angle_deg = 5.0;
   // Growth gate around the surface; 0 = max(3 x the bands' noise, 5 mm).
   double grow_distance_m = 0.0;
   // Growing: inliers further apart along the axis than this are not
@@ -61,6 +68,10 @@ struct MultiPickPipe {
   Cylinder initial;          // common axis and radius before refinement (set once the picks agree)
   CylinderFit fit;           // the refined pipe; valid only when verdict.confident
   std::vector<uint32_t> grown;  // candidates the last refinement ran over
+  // Picks left out (tree form only): when the picks disagree, each is grown
+  // alone, the pipe with the most inliers wins and the picks it does not
+  // explain are left out, named here ("pick 1 left out: ...").
+  std::string note;
 };
 
 // `region`: the candidate points (e.g. the region-growing segment the picks
@@ -79,6 +90,9 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, std::span<const 
 // gap_threshold_m. The cost follows the pipe's own points, not the cloud's
 // (the region form scans its whole region every round), and a pipe that a
 // coarse segmentation split into several regions is still grown whole.
+// Picks that disagree (a section seen over a short arc that took another
+// surface's points) do not refuse the pipe when another pick explains the
+// data better: see MultiPickPipe::note.
 Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tree, std::span<const PickSection> picks,
                                        const MultiPickOptions& options = {});
 

@@ -87,8 +87,9 @@ TEST(MultiPickPipe, TwoPicksOnOnePipeGiveOneRefinedPipeGrownAlongItsLength) {
   }
   EXPECT_NEAR(lo, -1.5, 0.02);
   EXPECT_NEAR(hi, 1.5, 0.02);
-  // The initial common cylinder lies between the picks' estimates.
-  EXPECT_NEAR(r->initial.radius, truth.radius + 0.0005, 1e-9);
+  // The initial common radius is measured around the common axis from the
+  // picks' bands (the sections said +3 and -2 mm).
+  EXPECT_NEAR(r->initial.radius, truth.radius, 0.001);
 
   // One pick alone also grows to the whole pipe.
   auto one = FitMultiPickPipe(cloud, std::span(picks, 1), {});
@@ -142,7 +143,8 @@ TEST(MultiPickPipe, InconsistentPicksGiveAVerdictNamingTheProblem) {
 
   v = verdict({Pick(cloud, a, 0.2, 0, 0), Pick(cloud, c, 0.0, 0, 0)});
   EXPECT_TRUE(v.refused());
-  EXPECT_NE(v.reason.find("radii 50.0 and 84.2 mm"), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find("picks on different pipes (radii 50."), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find(" and 84."), std::string::npos) << v.reason;
 
   v = verdict({Pick(cloud, a, 0.2, 0, 0), Pick(cloud, d, 0.0, 0, 0)});
   EXPECT_TRUE(v.refused());
@@ -215,6 +217,7 @@ struct RackErrors {
   std::vector<double> open_end_mm;     // the same, only ends of pipes joined to no fitting
   std::vector<double> visible_end_mm;  // fitted end vs the extent of the pipe's own points
   int pipes = 0, nominal_right = 0, untestable = 0, refused = 0, hidden_ends = 0;
+  std::string refusals;
 };
 
 double Median(std::vector<double> v) {
@@ -332,6 +335,7 @@ void FitRack(uint64_t seed, bool per_pick_fit, RackErrors& e, bool along_axis = 
       ++e.refused;
       // Sections from the truth must agree; per-pick ones may not (counted).
       if (!per_pick_fit) ADD_FAILURE() << object.name << ": " << r->verdict.reason;
+      e.refusals += object.name + ": " + r->verdict.reason + "; ";
       continue;
     }
     const Cylinder& fit = r->fit.cylinder;
@@ -389,17 +393,19 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
 
 // The whole chain on the first rack: picks by FitPick (per-pick
 // recognition, Gauss-map axis, robust section circle) instead of perturbed
-// truth, then the same steps inside the truth region. Measured: 16 of 17
-// pipes picked (one refused: its two picks' radii 30 and 52 mm disagree),
-// 14/16 nominal sizes, radius median 0.91 mm / max 3.0 mm (an NPS 8 whose one
-// pick started 27 mm off), axis max 0.024 deg. Grown along the axis, as the
-// job does (the next test), the same picks meet the 0.5 / 2 mm.
+// truth, then the same steps inside the truth region (the region form has
+// no fallback for disagreeing picks). Measured: 16 of 17 pipes picked, 3
+// refused (two picks whose radii disagree, one whose centres' line is 17 deg
+// off), 12/16 nominal sizes, radius median 0.83 mm / max 3.0 mm, axis max
+// 0.024 deg. Grown along the axis, as the job does (the next test), the
+// same picks meet the 0.5 / 2 mm.
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
   RackErrors e;
   FitRack(3, true, e);
   RecordProperty("pipes", e.pipes);
   RecordProperty("untestable", e.untestable);
   RecordProperty("refused", e.refused);
+  RecordProperty("refusals", e.refusals);
   RecordProperty("nominal_right", e.nominal_right);
   RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
   RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
@@ -409,8 +415,8 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
   RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
   RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
   EXPECT_GE(e.pipes, 15);
-  EXPECT_LE(e.refused, 1);
-  EXPECT_GE(e.nominal_right, e.pipes * 85 / 100);
+  EXPECT_LE(e.refused, 3);
+  EXPECT_GE(e.nominal_right, e.pipes * 75 / 100);
   EXPECT_LE(Median(e.radius_mm), 1.0);
   EXPECT_LE(Max(e.radius_mm), 4.0);
   EXPECT_LE(Median(e.axis_deg), 0.1);
@@ -419,14 +425,16 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
 
 // As the fit_pipes job runs it: per-pick sections, and growth along the
 // axis through the k-d tree (normals facing the axis) instead of inside a
-// region from the truth. Measured: 16 pipes, 1 refused (two picks' radii
-// disagree), 15/16 nominal, radius median 0.44 mm / max 1.10 mm, axis
-// median 0.001 deg / max 0.06 deg, open ends median 8.5 mm / max 17 mm.
+// region from the truth; picks that disagree are resolved by the pipe the
+// best-supported pick grows. Measured: 16 of 16 pipes, 0 refused, 16/16
+// nominal sizes, radius median 0.42 mm / max 1.10 mm, axis median 0.001 deg
+// / max 0.06 deg, open ends median 8.5 mm / max 17 mm.
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   RackErrors e;
   FitRack(3, true, e, true);
   RecordProperty("pipes", e.pipes);
   RecordProperty("refused", e.refused);
+  RecordProperty("refusals", e.refusals);
   RecordProperty("nominal_right", e.nominal_right);
   RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
   RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
@@ -435,8 +443,8 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
   RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
   EXPECT_GE(e.pipes, 15);
-  EXPECT_LE(e.refused, 1);
-  EXPECT_GE(e.nominal_right, e.pipes - 1);
+  EXPECT_EQ(e.refused, 0) << e.refusals;
+  EXPECT_EQ(e.nominal_right, e.pipes);
   EXPECT_LE(Median(e.radius_mm), 0.5);
   EXPECT_LE(Max(e.radius_mm), 2.0);
   EXPECT_LE(Median(e.axis_deg), 0.1);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/fitting/axis_refinement.h"
@@ -18,6 +19,9 @@ namespace {
 // The largest section radius taken for a pipe (NPS 48 is 0.61 m); a larger
 // circle through a pick is a flat surface's.
 constexpr double kMaxPipeRadius = 0.8;
+// Fewer section inliers than this say nothing about a circle (a sliver of an
+// elbow's flank fitted 57 mm for a 44 mm tube on 11 points).
+constexpr size_t kMinSectionPoints = 20;
 
 Status ValidateParams(const PickFitParams& p) {
   auto bad = [](const char* field, const char* why) { return MakeError(ErrorCode::kInvalidArgument, std::string(field) + ": " + why); };
@@ -30,13 +34,47 @@ Status ValidateParams(const PickFitParams& p) {
   return Status::Ok();
 }
 
-// A straight pipe has the same circle one radius up and down the axis; an
-// elbow seen on its flank (where one curvature vanishes locally) does not:
-// there the section centres leave the axis by ~ t^2 / (2 bend radius).
-// Returns false only on evidence of a bent axis (too few points: no verdict).
+// The Gauss-map axis of the normals of the points in the slab of half
+// width `half` at axial position t of `c`, near its surface; nullopt when
+// fewer than 30 points with normals are there.
+std::optional<Eigen::Vector3d> SlabAxis(const PointCloud& cloud, const KdTree& tree, const Cylinder& c, double t,
+                                        double half, double near_surface) {
+  std::vector<uint32_t> idx;
+  std::vector<float> d2;
+  tree.Radius(AxisPoint(c, t).cast<float>(), static_cast<float>(std::hypot(c.radius + near_surface, half)), idx, d2);
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  int used = 0;
+  for (const uint32_t i : idx) {
+    const Eigen::Vector3d p = cloud.positions()[i].cast<double>();
+    if (std::abs(AxisParameter(c, p) - t) > half || std::abs(SignedSurfaceDistance(c, p)) > near_surface) continue;
+    const Eigen::Vector3d n = cloud.normals()[i].cast<double>();
+    if (!n.allFinite() || !(n.norm() > 0.5)) continue;
+    m += n.normalized() * n.normalized().transpose();
+    ++used;
+  }
+  if (used < 30) return std::nullopt;
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvectors().col(0);
+}
+
+// A straight pipe has the same axis and circle one radius up and down the
+// axis; an elbow seen on its flank (where one curvature vanishes locally)
+// does not. With normals: the Gauss-map axes of the two end slabs, which
+// an elbow of bend radius R turns by ~2 offset / R (~40 degrees for a
+// long-radius elbow) and a straight pipe by the normals' noise (a few
+// degrees on a short arc); the section centres of a short arc are too
+// noisy for this. Without normals: the section centres, which leave the
+// axis by ~ t^2 / (2 R). Returns false only on evidence of a bent axis.
+constexpr double kMaxEndAxisTurnDeg = 10.0;
+
 bool SectionsAgreeAlongAxis(const PointCloud& cloud, const KdTree& tree, const Cylinder& c, double band_width,
                             double loss) {
   const double offset = std::max(c.radius, band_width);
+  if (cloud.has_normals()) {
+    const auto a = SlabAxis(cloud, tree, c, -offset, 0.5 * band_width, 6 * loss);
+    const auto b = SlabAxis(cloud, tree, c, offset, 0.5 * band_width, 6 * loss);
+    if (a && b) return AxisAngleDeg(*a, *b) <= kMaxEndAxisTurnDeg;
+    // One end unseen (past the end of a short elbow, in a shadow): the centres decide.
+  }
   std::vector<uint32_t> idx;
   std::vector<float> d2;
   for (const double t : {-offset, offset}) {
@@ -60,7 +98,6 @@ bool SectionsAgreeAlongAxis(const PointCloud& cloud, const KdTree& tree, const C
   }
   return true;
 }
-
 
 // The Gauss map of the prepared normals around the pick: on a cylinder the
 // normals span a great circle (two large eigenvalues of sum n n^T, the axis
@@ -226,6 +263,11 @@ Result<PickFit> FitPick(const PointCloud& cloud, const KdTree& tree, const Cloud
     axis_options.annulus_tolerance = 3.0 * loss;
     if (!progress.Update("fit pick", 0.25 + 0.3 * round))
       return MakeError(ErrorCode::kCancelled, "fit pick cancelled");
+  }
+  if (out.band.size() < kMinSectionPoints) {
+    out.verdict = FitVerdict::Refused("too few points (" + std::to_string(out.band.size()) + " on the section)");
+    out.has_cylinder = false;
+    return out;
   }
   if (radius > kMaxPipeRadius) {
     out.kind = SurfaceKind::kPlane;

@@ -88,6 +88,9 @@ class PipeFitter {
     auto joined = FitMultiPickPipe(prepared_.cloud, *prepared_.tree, sections, MultiOptions(params_));
     if (!joined.ok()) return MakeError(joined.error().code, "object " + pipe.id + ": " + joined.error().message);
     pipe.verdict = joined->verdict;
+    if (!joined->note.empty()) {
+      (void)context_.AddMessage(storage::MessageLevel::kWarning, "object " + pipe.id + ": " + joined->note);
+    }
     if (!joined->verdict.confident && joined->verdict.refused()) return pipe;
     pipe.fit = joined->fit;
     pipe.has_fit = true;
