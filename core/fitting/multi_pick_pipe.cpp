@@ -342,6 +342,17 @@ Result<MultiPickPipe> GrowAndRefine(const PointCloud& cloud, std::span<const Pic
                          DistanceToAxis(before, c.point) < kSettledAxisM && AxisAngleDeg(before.direction, c.direction) < 0.01;
     if (round >= 2 && settled) break;
   }
+  // The growth may wander onto a larger surface that touches the pipe (a
+  // wall, a tank) when the picks saw little of it: the refined pipe must
+  // still be the picked one.
+  const double moved = DistanceToAxis(c, out.initial.point);
+  const double grew = std::abs(c.radius - out.initial.radius);
+  if (moved > std::max(0.5 * out.initial.radius, 0.02) || grew > std::max(0.35 * out.initial.radius, 0.01)) {
+    out.verdict = FitVerdict::Refused("the fit left the picked pipe (axis moved " + Fixed(moved * 1e3, 0) +
+                                      " mm, radius " + Fixed(out.initial.radius * 1e3, 1) + " -> " +
+                                      Fixed(c.radius * 1e3, 1) + " mm)");
+    return out;
+  }
   // The refinement's own inlier gate (cylinder_refine.cpp): 3 sigma, at least 0.5 mm.
   SpreadToAllGrown(cloud, out.grown,
                    options.refine.inlier_distance_m > 0.0 ? options.refine.inlier_distance_m
