@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/fitting/rack_test_scene.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,55 +35,15 @@ using fitting_testing::ToCloud;
 
 constexpr double kPi = std::numbers::pi;
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
-double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+using fitting_testing::Max;
+using fitting_testing::Median;
 
-// A scanned rack as the fit_pipes job sees it: TLS scan (2 mm range noise,
-// 10 % outliers, clutter, columns in front), then PrepareSurfaces (normals,
-// curvature), a k-d tree and the measured scale. Cached per seed.
-struct Rack {
-  PointCloud cloud;
-  synth::SceneTruth truth;
-  std::unique_ptr<KdTree> tree;
-  CloudScale scale;
-};
-
-const Rack& ScannedRack(uint64_t seed) {
-  static std::map<uint64_t, std::unique_ptr<Rack>> cache;
-  auto& slot = cache[seed];
-  if (slot) return *slot;
-  slot = std::make_unique<Rack>();
-  synth::PipeRackOptions rack;
-  rack.origin = Vector3d(500000.0, 4000000.0, 100.0);
-  rack.pipes = 6;
-  rack.levels = 2;
-  auto scene = synth::BuildPipeRack(rack, seed);
-  if (!scene.ok()) return *slot;
-  synth::TlsOptions tls;
-  tls.stations = scene->default_stations();
-  tls.horizontal_min_deg = 0.0;
-  tls.horizontal_max_deg = 180.0;
-  tls.vertical_min_deg = -15.0;
-  tls.vertical_max_deg = 60.0;
-  tls.horizontal_step_deg = tls.vertical_step_deg = 0.1;
-  tls.range_noise_sigma_m = 0.002;
-  tls.outlier_fraction = 0.10;
-  auto scan = synth::ScanTls(*scene, tls, seed + 100);
-  if (!scan.ok()) return *slot;
-  slot->truth = synth::TruthFor(*scene, *scan);
-  slot->cloud = std::move(scan->cloud);
-  auto prepared = PrepareSurfaces(slot->cloud);
-  if (!prepared.ok()) {
-    slot->cloud = PointCloud();
-    return *slot;
-  }
-  slot->scale = prepared->scale;
-  slot->tree = std::make_unique<KdTree>(slot->cloud.positions());
-  return *slot;
-}
+// A scanned rack as the fit_pipes job sees it (rack_test_scene.h: TLS scan
+// with 2 mm range noise, 10 % outliers, clutter, columns in front, then the
+// job's PrepareSurfaces, a k-d tree and the measured scale), shared with
+// the other fitting tests of this binary.
+using Rack = fitting_testing::ScannedRackScene;
+const Rack& ScannedRack(uint64_t seed) { return fitting_testing::ScannedRack(seed); }
 
 struct RackOutcome {
   int pipes = 0;          // straight pipes NPS 1/2..24 the scan sees well

@@ -220,11 +220,29 @@ struct RackErrors {
   std::string refusals;
 };
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
+using fitting_testing::Max;
+using fitting_testing::Median;
+
+// The measures of a rack run as test properties (the numbers the docs quote).
+void RecordRack(const RackErrors& e) {
+  auto put = [](const char* key, const std::string& value) { ::testing::Test::RecordProperty(key, value); };
+  put("pipes", std::to_string(e.pipes));
+  put("untestable", std::to_string(e.untestable));
+  put("refused", std::to_string(e.refused));
+  put("refusals", e.refusals);
+  put("nominal_right", std::to_string(e.nominal_right));
+  put("radius_mm_median", std::to_string(Median(e.radius_mm)));
+  put("radius_mm_max", std::to_string(Max(e.radius_mm)));
+  put("axis_deg_median", std::to_string(Median(e.axis_deg)));
+  put("axis_deg_max", std::to_string(Max(e.axis_deg)));
+  put("seen_end_mm_median", std::to_string(Median(e.seen_end_mm)));
+  put("seen_end_mm_max", std::to_string(Max(e.seen_end_mm)));
+  put("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
+  put("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
+  put("open_ends", std::to_string(e.open_end_mm.size()));
+  put("seen_ends", std::to_string(e.seen_end_mm.size()));
+  put("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
 }
-double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
 
 // The region a region-growing step would give a pick: the pipe, the
 // fittings joined to it, and the points of no object (outliers, mixed pixels).
@@ -357,20 +375,7 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
   RackErrors e;
   FitRack(3, false, e);
   FitRack(4, false, e);
-  RecordProperty("pipes", e.pipes);
-  RecordProperty("untestable", e.untestable);
-  RecordProperty("nominal_right", e.nominal_right);
-  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
-  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
-  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
-  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
-  RecordProperty("seen_end_mm_median", std::to_string(Median(e.seen_end_mm)));
-  RecordProperty("seen_end_mm_max", std::to_string(Max(e.seen_end_mm)));
-  RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
-  RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
-  RecordProperty("open_ends", static_cast<int>(e.open_end_mm.size()));
-  RecordProperty("seen_ends", static_cast<int>(e.seen_end_mm.size()));
-  RecordProperty("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
+  RecordRack(e);
   // Measured (see docs/algorithms-fitting-pipes.md): 24 pipes, 24 right
   // nominal sizes, radius error median 0.22 mm / max 1.18 mm, axis median
   // 0.002 deg / max 0.16 deg (a 0.4 m riser between two elbows), seen ends
@@ -402,18 +407,7 @@ TEST(MultiPickPipeRack, ScannedRacksAgainstTruth) {
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
   RackErrors e;
   FitRack(3, true, e);
-  RecordProperty("pipes", e.pipes);
-  RecordProperty("untestable", e.untestable);
-  RecordProperty("refused", e.refused);
-  RecordProperty("refusals", e.refusals);
-  RecordProperty("nominal_right", e.nominal_right);
-  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
-  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
-  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
-  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
-  RecordProperty("seen_end_mm_median", std::to_string(Median(e.seen_end_mm)));
-  RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
-  RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
+  RecordRack(e);
   EXPECT_GE(e.pipes, 15);
   EXPECT_LE(e.refused, 3);
   EXPECT_GE(e.nominal_right, e.pipes * 75 / 100);
@@ -432,16 +426,7 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   RackErrors e;
   FitRack(3, true, e, true);
-  RecordProperty("pipes", e.pipes);
-  RecordProperty("refused", e.refused);
-  RecordProperty("refusals", e.refusals);
-  RecordProperty("nominal_right", e.nominal_right);
-  RecordProperty("radius_mm_median", std::to_string(Median(e.radius_mm)));
-  RecordProperty("radius_mm_max", std::to_string(Max(e.radius_mm)));
-  RecordProperty("axis_deg_median", std::to_string(Median(e.axis_deg)));
-  RecordProperty("axis_deg_max", std::to_string(Max(e.axis_deg)));
-  RecordProperty("open_end_mm_median", std::to_string(Median(e.open_end_mm)));
-  RecordProperty("open_end_mm_max", std::to_string(Max(e.open_end_mm)));
+  RecordRack(e);
   EXPECT_GE(e.pipes, 15);
   EXPECT_EQ(e.refused, 0) << e.refusals;
   EXPECT_EQ(e.nominal_right, e.pipes);

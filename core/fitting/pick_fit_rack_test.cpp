@@ -24,11 +24,8 @@ struct PickErrors {
   std::map<std::string, int> reasons;
 };
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
-double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+using fitting_testing::Max;
+using fitting_testing::Median;
 
 bool InRange(const synth::CylinderTruth& c) {
   const auto* size = catalog::DefaultPipeCatalog().FindNominal(c.nominal, c.standard);

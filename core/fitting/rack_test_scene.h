@@ -5,6 +5,8 @@
 // test binary (the scan is the slow part).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -18,6 +20,13 @@
 #include "core/synth/tls_scanner.h"
 
 namespace asbuilt::fitting_testing {
+
+// Statistics of error lists (NaN when empty, so an empty list fails a bound).
+inline double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+inline double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
 
 struct ScannedRackScene {
   PointCloud cloud;  // local float positions + double origin at 500000, 4000000, 100
