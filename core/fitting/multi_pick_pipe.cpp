@@ -436,8 +436,29 @@ Result<MultiPickPipe> FitMultiPickPipe(const PointCloud& cloud, const KdTree& tr
   // The first, wide-gated round stays near the picks: along the axis a wide
   // gate would step over a reducer onto the next, larger pipe of the line.
   auto fit = [&](std::span<const PickSection> some) {
+    // Later rounds move the cylinder by fractions of a mm: the candidates
+    // walked out along the axis once (with a margin) serve them all, until
+    // the axis has moved by half the margin anywhere along that extent.
+    constexpr double kMargin = 0.01;
+    std::vector<uint32_t> cached;
+    Cylinder cached_for;
+    double cached_gate = 0.0, t_lo = 0.0, t_hi = 0.0;
     return GrowAndRefine(cloud, some, options, kGrowNormalDeg, [&](const Cylinder& c, double gate, bool outwards) {
-      return AlongAxis(cloud, tree, some, c, gate, options.gap_threshold_m, outwards);
+      if (!outwards) return AlongAxis(cloud, tree, some, c, gate, options.gap_threshold_m, false);
+      const double moved = std::max(DistanceToAxis(cached_for, AxisPoint(c, t_lo)), DistanceToAxis(cached_for, AxisPoint(c, t_hi)));
+      if (!cached.empty() && gate <= cached_gate && moved + std::abs(c.radius - cached_for.radius) < 0.5 * kMargin)
+        return cached;
+      cached = AlongAxis(cloud, tree, some, c, gate + kMargin, options.gap_threshold_m, true);
+      cached_for = c;
+      cached_gate = gate;
+      t_lo = std::numeric_limits<double>::infinity();
+      t_hi = -t_lo;
+      for (const uint32_t i : cached) {
+        const double t = AxisParameter(c, cloud.positions()[i].cast<double>());
+        t_lo = std::min(t_lo, t);
+        t_hi = std::max(t_hi, t);
+      }
+      return cached;
     });
   };
   auto joined = fit(picks);
