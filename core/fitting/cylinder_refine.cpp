@@ -234,8 +234,10 @@ SolveOutcome Solve(const PointCloud& cloud, std::span<const uint32_t> inliers, c
   solver.max_num_iterations = o.max_iterations;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;
-  solver.function_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-12;
+  // Relative tolerances: 1e-9 of a parameter is a micrometre on a metre
+  // offset, far below the noise; tighter ones only add iterations.
+  solver.function_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-9;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
 

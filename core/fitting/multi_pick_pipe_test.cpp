@@ -421,7 +421,7 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
 // axis through the k-d tree (normals facing the axis) instead of inside a
 // region from the truth; picks that disagree are resolved by the pipe the
 // best-supported pick grows. Measured: 16 of 16 pipes, 0 refused, 16/16
-// nominal sizes, radius median 0.42 mm / max 1.10 mm, axis median 0.001 deg
+// nominal sizes, radius median 0.42 mm / max 1.52 mm, axis median 0.001 deg
 // / max 0.06 deg, open ends median 8.5 mm / max 17 mm.
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   RackErrors e;
