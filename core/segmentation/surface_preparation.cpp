@@ -10,7 +10,7 @@
 #include "core/geometry/kdtree.h"
 #include "core/segmentation/curvature_threshold.h"
 #include "core/segmentation/neighbor_lists.h"
-#include "core/segmentation/plane_pca.h"
+#include "core/geometry/local_pca.h"
 #include "core/segmentation/seed_order.h"
 #include "core/segmentation/z_order.h"
 
@@ -41,7 +41,7 @@ Result<NeighborLists> NormalsAndNeighbors(const PointCloud& work, const KdTree& 
   std::atomic<size_t> invalid{0};
   const float nan = std::numeric_limits<float>::quiet_NaN();
   auto estimate_normal = [&](size_t i, std::span<const uint32_t> neighbors) {
-    const LocalPca pca = ComputePlanePca(pts, neighbors, pts[i]);
+    const LocalPca pca = ComputeLocalPca(pts, neighbors, pts[i]);
     if (!pca.valid) {
       normals[i] = Eigen::Vector3f::Constant(nan);
       curvature[i] = nan;
