@@ -9,6 +9,7 @@
 #include "clients/cli/enum_names.h"
 #include "clients/cli/local_files.h"
 #include "clients/cli/params_from_flags.h"
+#include "clients/cli/seeds_shorthand.h"
 
 namespace asbuilt::cli {
 namespace {
@@ -84,9 +85,13 @@ grpc::Status ParseSeedsJson(std::string_view json, std::string_view source, std:
     document = nlohmann::json::parse(json);
   } catch (const nlohmann::json::parse_error& e) {
     return Invalid(fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte, e.what()));
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double's range
+    return Invalid(fmt::format("{}: not valid JSON: {}", source, e.what()));
   }
+  if (document.is_object()) return ParseSeedShorthand(document, source, seeds);
   if (!document.is_array()) {
-    return Invalid(fmt::format("{}: expected a JSON array of seed groups ([{{\"objectId\": ..., \"points\": [...]}}]), "
+    return Invalid(fmt::format("{}: expected a JSON array of seed groups ([{{\"objectId\": ..., \"points\": [...]}}]) "
+                               "or an object ({{\"objects\": [...]}} or {{\"ground\": ..., \"component\": ...}}), "
                                "got a {}",
                                source, document.type_name()));
   }

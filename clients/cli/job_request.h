@@ -43,7 +43,8 @@ struct JobParamsFlags {
 grpc::Status ApplyJobParamsFlags(v1::JobType type, const JobParamsFlags& flags, v1::SubmitJobRequest* request);
 
 // A JSON array of SeedGroup in protobuf's JSON mapping, e.g.
-// [{"objectId": "P7", "points": [{"x": 500001.2, "y": 4000002.5, "z": 101.0}]}].
+// [{"objectId": "P7", "points": [{"x": 500001.2, "y": 4000002.5, "z": 101.0}]}],
+// or the short forms of seeds_shorthand.h ({"objects": ...}, {"ground": ...}).
 // `source` names the file in errors (with the byte offset or element index).
 grpc::Status ParseSeedsJson(std::string_view json, std::string_view source, std::vector<v1::SeedGroup>* seeds);
 

@@ -114,8 +114,10 @@ TEST(SeedsJson, ParsesGroupsAndRejectsMalformedInputNamingTheSource) {
   grpc::Status status = ParseSeedsJson(R"([{"objectId": "P1", "points": [{"x": 1,)", "s.json", &seeds);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), AllOf(HasSubstr("s.json: byte"), HasSubstr("not valid JSON")));
+  status = ParseSeedsJson(R"("P1")", "s.json", &seeds);
+  EXPECT_THAT(status.error_message(), AllOf(HasSubstr("expected a JSON array"), HasSubstr("string")));
   status = ParseSeedsJson(R"({"objectId": "P1"})", "s.json", &seeds);
-  EXPECT_THAT(status.error_message(), AllOf(HasSubstr("expected a JSON array"), HasSubstr("object")));
+  EXPECT_THAT(status.error_message(), AllOf(HasSubstr("objectId"), HasSubstr("unknown key")));
   status = ParseSeedsJson(R"([{"objectId": "P1"}, {"objectid": "P2"}])", "s.json", &seeds);
   EXPECT_THAT(status.error_message(), AllOf(HasSubstr("seed group 1"), HasSubstr("objectid")));
   status = ParseSeedsJson(R"([{"role": "SEED_ROLE_SKY"}])", "s.json", &seeds);

@@ -10,8 +10,13 @@ namespace asbuilt::handlers {
 Status RegisterBuiltinHandlers(jobs::HandlerRegistry& registry) {
   // Only job types whose algorithms are in core; the others stay
   // unregistered, so their jobs fail with "no handler on this server".
-  if (auto st = registry.Register(std::make_unique<PreprocessHandler>()); !st.ok()) return st;
-  return registry.Register(std::make_unique<FitPipesHandler>());
+  std::vector<std::unique_ptr<jobs::JobHandler>> handlers;
+  handlers.push_back(std::make_unique<PreprocessHandler>());
+  handlers.push_back(std::make_unique<FitPipesHandler>());
+  for (auto& handler : handlers) {
+    if (auto st = registry.Register(std::move(handler)); !st.ok()) return st;
+  }
+  return Status::Ok();
 }
 
 }  // namespace asbuilt::handlers
