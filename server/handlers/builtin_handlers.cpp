@@ -1,6 +1,7 @@
 #include "server/handlers/builtin_handlers.h"
 
 #include <memory>
+#include <vector>
 
 #include "server/handlers/fit_pipes_handler.h"
 #include "server/handlers/preprocess_handler.h"
