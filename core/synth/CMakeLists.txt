@@ -1,1 +1,11 @@
-asbuilt_module(synth DEPS asbuilt::cloud asbuilt::catalog PRIVATE_DEPS nlohmann_json::nlohmann_json asbuilt::io_base)
+# The photo sets (uav_image_set.cpp): GeographicLib for local ENU <-> WGS 84
+# (its find module gives variables, not a target), libjpeg for the JPEGs;
+# the tests read the EXIF back with core/image's reader and with libexiv2.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(exiv2 CONFIG REQUIRED)
+asbuilt_module(synth DEPS asbuilt::cloud asbuilt::catalog
+  PRIVATE_DEPS nlohmann_json::nlohmann_json asbuilt::io_base JPEG::JPEG ${GeographicLib_LIBRARIES}
+  TEST_DEPS asbuilt::image exiv2lib)
+target_include_directories(asbuilt_synth SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
