@@ -7,5 +7,5 @@ find_package(JPEG REQUIRED)
 find_package(exiv2 CONFIG REQUIRED)
 asbuilt_module(synth DEPS asbuilt::cloud asbuilt::catalog
   PRIVATE_DEPS nlohmann_json::nlohmann_json asbuilt::io_base JPEG::JPEG ${GeographicLib_LIBRARIES}
-  TEST_DEPS asbuilt::image exiv2lib)
+  TEST_DEPS asbuilt::image exiv2lib JPEG::JPEG)
 target_include_directories(asbuilt_synth SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})

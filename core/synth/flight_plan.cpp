@@ -86,6 +86,41 @@ Status ValidateGrid(const GridOptions& o) {
   return Status::Ok();
 }
 
+OrbitOptions SubjectOrbit(const Eigen::AlignedBox3d& subject, const SubjectPlanOptions& o, double distance) {
+  const double pitch = o.orbit_pitch_deg * std::numbers::pi / 180.0;
+  OrbitOptions orbit;
+  orbit.target = subject.center();
+  orbit.radius_m = distance * std::cos(pitch);
+  orbit.height_m = -distance * std::sin(pitch);
+  orbit.count = o.orbit_count;
+  return orbit;
+}
+
+// The orbit distance at which every corner of the subject's box is inside
+// every orbit photo with a 4 % border: from a first guess (the horizontal
+// diagonal over 70 % of the width, at least 3x the height and 5 m), grown
+// by 5 % steps.
+double FramingDistance(const Eigen::AlignedBox3d& subject, const SubjectPlanOptions& o, const CameraIntrinsics& k) {
+  const Vector3d size = subject.sizes();
+  const double half_tan = 0.5 * k.width / k.fx;
+  double distance = std::max({std::hypot(size.x(), size.y()) / (1.4 * half_tan), 3.0 * size.z(), 5.0});
+  const Eigen::AlignedBox2d inner(Vector2d(0.04 * k.width, 0.04 * k.height), Vector2d(0.96 * k.width, 0.96 * k.height));
+  for (int step = 0; step < 60; ++step, distance *= 1.05) {
+    auto plan = OrbitPlan(SubjectOrbit(subject, o, distance));
+    if (!plan.ok()) break;
+    bool framed = true;
+    for (const FlightPose& pose : plan->poses) {
+      const PinholeCamera camera{k, PoseFromYawPitchRoll(pose.centre, pose.yaw_deg, pose.pitch_deg)};
+      for (int c = 0; c < 8 && framed; ++c) {
+        const auto uv = camera.Project(subject.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+        framed = uv.has_value() && inner.contains(*uv);
+      }
+    }
+    if (framed) break;
+  }
+  return distance;
+}
+
 }  // namespace
 
 Result<FlightPlan> OrbitPlan(const OrbitOptions& o) {
@@ -185,19 +220,10 @@ Result<FlightPlan> PlanAroundSubject(const Scene& scene, const SubjectPlanOption
   if (!intrinsics.ok()) return intrinsics.error();
   const Eigen::AlignedBox3d subject = SubjectBounds(scene);
   if (subject.isEmpty()) return Bad("subject plan: the scene is empty");
-  const Vector3d size = subject.sizes();
-  const double half_tan = 0.5 * intrinsics->width / intrinsics->fx;  // tan of half the horizontal view
-  const double diagonal = std::hypot(size.x(), size.y());
-  const double distance = o.distance_scale * std::max({diagonal / (1.4 * half_tan), 3.0 * size.z(), 5.0});
+  const double distance = o.distance_scale * FramingDistance(subject, o, *intrinsics);
   std::vector<FlightPlan> parts;
   if (o.kind != PlanKind::kGrid) {
-    const double pitch = o.orbit_pitch_deg * std::numbers::pi / 180.0;
-    OrbitOptions orbit;
-    orbit.target = subject.center();
-    orbit.radius_m = distance * std::cos(pitch);
-    orbit.height_m = -distance * std::sin(pitch);
-    orbit.count = o.orbit_count;
-    auto plan = OrbitPlan(orbit);
+    auto plan = OrbitPlan(SubjectOrbit(subject, o, distance));
     if (!plan.ok()) return plan.error();
     parts.push_back(std::move(plan).value());
   }

@@ -66,8 +66,9 @@ Result<FlightPlan> GridPlan(const GridOptions& options, const UavCameraOptions& 
 FlightPlan CombinePlans(const std::vector<FlightPlan>& plans);
 
 // A plan framed on the scene's subject (SubjectBounds): an orbit around its
-// centre at a distance where its horizontal diagonal fills about 70 % of
-// the image width (at least 3x its height and 5 m), a nadir grid over its
+// centre at the distance where the subject's box just fits every photo
+// (4 % border; at least 3x its height and 5 m), times distance_scale; a
+// nadir grid over its
 // footprint (plus margin) `distance` above its top with the overlaps
 // measured on the top, or both.
 enum class PlanKind { kOrbit, kGrid, kCombined };

@@ -15,11 +15,11 @@ uint64_t Mix(uint64_t z) {  // SplitMix64 finaliser
   return z ^ (z >> 31);
 }
 
+// One finaliser over the coordinates spread by large odd constants: the
+// noise evaluates 8-27 of these per call, so it must be cheap.
 uint64_t HashCell(int64_t x, int64_t y, int64_t z, uint64_t seed) {
-  uint64_t h = Mix(seed ^ 0x9e3779b97f4a7c15ULL);
-  h = Mix(h ^ static_cast<uint64_t>(x));
-  h = Mix(h ^ static_cast<uint64_t>(y));
-  return Mix(h ^ static_cast<uint64_t>(z));
+  return Mix(seed ^ (static_cast<uint64_t>(x) * 0x9e3779b97f4a7c15ULL) ^
+             (static_cast<uint64_t>(y) * 0xc2b2ae3d27d4eb4fULL) ^ (static_cast<uint64_t>(z) * 0x165667b19e3779f9ULL));
 }
 
 double Unit(uint64_t h, int shift) {  // [0, 1) from 16 bits of h
@@ -28,9 +28,10 @@ double Unit(uint64_t h, int shift) {  // [0, 1) from 16 bits of h
 
 double Fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
-// Perlin's improved-noise gradient set: the 12 cube-edge directions.
+// Perlin's improved-noise gradient set: the 12 cube-edge directions (4
+// repeated to make 16, so the top 4 bits pick one without a division).
 double Gradient(uint64_t h, double x, double y, double z) {
-  switch (h % 12) {
+  switch (h >> 60) {
     case 0: return x + y;
     case 1: return -x + y;
     case 2: return x - y;
@@ -42,6 +43,10 @@ double Gradient(uint64_t h, double x, double y, double z) {
     case 8: return y + z;
     case 9: return -y + z;
     case 10: return y - z;
+    case 11: return -y - z;
+    case 12: return x + y;
+    case 13: return -x + y;
+    case 14: return -y + z;
     default: return -y - z;
   }
 }
@@ -58,8 +63,8 @@ uint64_t Layer(uint64_t seed, uint64_t layer) { return Mix(seed + 0x632be59bd9b4
 
 Vector3d Concrete(const Vector3d& base, const Vector3d& p, const Vector3d& normal, uint64_t seed) {
   // Mottling from 2 m down to 2 cm: the main source of matchable features.
-  const double mottle = FractalNoise(p / 2.0, 7, 0.62, Layer(seed, 1));
-  double brightness = 1.0 + 0.42 * mottle;
+  const double mottle = FractalNoise(p / 2.0, 7, 0.7, Layer(seed, 1));
+  double brightness = 1.0 + 0.5 * mottle;
   // Aggregate and sand: random brightness per 1.5 cm cell.
   const CellSample grain = CellNoise(p / 0.015, Layer(seed, 2));
   brightness *= 0.9 + 0.2 * Unit(grain.cell_hash, 0);
@@ -95,8 +100,10 @@ Vector3d Gravel(const Vector3d& base, const Vector3d& p, uint64_t seed) {
   // Grass and weed patches.
   const double grass = SmoothStep(0.15, 0.4, FractalNoise(p / 6.0, 4, 0.55, Layer(seed, 13)));
   if (grass > 0.0) {
-    const double blades = 0.7 + 0.6 * Unit(CellNoise(p / 0.02, Layer(seed, 14)).cell_hash, 0);
-    const Vector3d green = Vector3d(0.05, 0.13, 0.03) * blades;
+    // Tufts of 4 cm with their own shade, in clumps of 30 cm.
+    const double tufts = 0.6 + 0.8 * Unit(CellNoise(p / 0.04, Layer(seed, 14)).cell_hash, 0);
+    const double clumps = 1.0 + 0.45 * FractalNoise(p / 0.3, 3, 0.6, Layer(seed, 15));
+    const Vector3d green = Vector3d(0.05, 0.13, 0.03) * (tufts * clumps);
     color = color * (1.0 - grass) + green * grass;
   }
   return color.cwiseMax(0.0).cwiseMin(1.0);

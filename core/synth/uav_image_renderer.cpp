@@ -29,6 +29,21 @@ Vector3d LinearColor(const Rgb16& c) {
   return Vector3d(SrgbToLinear(c.r / 65535.0), SrgbToLinear(c.g / 65535.0), SrgbToLinear(c.b / 65535.0));
 }
 
+// SplitMix64 (a full mt19937 per pixel costs more than its rays).
+class PixelJitter {
+ public:
+  explicit PixelJitter(uint64_t seed) : state_(seed) {}
+  double Uniform() {
+    uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  uint64_t state_;
+};
+
 struct Look {
   SurfaceLook look = SurfaceLook::kPaint;
   Vector3d base = Vector3d::Constant(0.2);
@@ -148,7 +163,7 @@ Result<RenderedImage> RenderUavImage(const Scene& scene, const PinholeCamera& ca
         Vector3d sum = Vector3d::Zero();
         // Stratified jitter, fixed per pixel by the seed: deterministic
         // anti-aliasing that does not alias into a regular pattern.
-        Rng rng(DeriveSeed(seed, 0x706978656cULL, pixel));
+        PixelJitter rng(DeriveSeed(seed, 0x706978656cULL, pixel));
         for (int sy = 0; sy < strata; ++sy) {
           for (int sx = 0; sx < strata; ++sx) {
             const double jx = strata == 1 ? 0.5 : (sx + rng.Uniform()) / strata;

@@ -27,8 +27,8 @@ struct UavRenderOptions {
   int samples_per_pixel = 4;  // 1 (pixel centre), 4, 9 or 16 (n x n strata)
   // Towards the sun (need not be unit); its z must be > 0.
   Eigen::Vector3d sun_direction = Eigen::Vector3d(0.45, -0.35, 0.82);
-  double sun_intensity = 0.8;  // > 0
-  double ambient = 0.35;       // sky light on every surface, >= 0
+  double sun_intensity = 0.7;  // > 0
+  double ambient = 0.3;        // sky light on every surface, >= 0
   bool shadows = true;
   bool infinite_ground = true;  // continue z = ground_z beyond the ground object
   bool depth_and_ids = false;   // also fill RenderedImage::depth and object_ids (pixel centres)
