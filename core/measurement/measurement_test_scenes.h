@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <map>
 #include <optional>
+#include <random>
 
 #include "core/measurement/measurement_tree.h"
 #include "core/synth/bent_cap_scene.h"
@@ -68,6 +71,37 @@ inline std::map<int, int> FaceOfPlane(const synth::ObjectTruth& object, const Me
     if (auto f = TruthFace(object, tree, p.id)) out[p.id] = *f;
   }
   return out;
+}
+
+}  // namespace asbuilt::measurement_testing
+
+namespace asbuilt::measurement_testing {
+
+// Points on the faces of an axis-aligned box [0, size] (faces in the order
+// -x, +x, -y, +y, -z, +z; those with keep[f] false are left out), on a
+// jittered grid of the given spacing, isotropic Gaussian noise.
+inline PointCloud SampleBox(const Eigen::Vector3d& size, const std::array<bool, 6>& keep, double spacing, double noise,
+                            uint32_t seed, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero()) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  PointCloud cloud(origin);
+  for (int f = 0; f < 6; ++f) {
+    if (!keep[static_cast<size_t>(f)]) continue;
+    const int axis = f / 2;
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (double a = 0.5 * spacing; a < size[u]; a += spacing) {
+      for (double b = 0.5 * spacing; b < size[v]; b += spacing) {
+        Eigen::Vector3d p;
+        p[axis] = (f % 2) * size[axis];
+        p[u] = std::clamp(a + jitter(rng) * spacing, 0.0, size[u]);
+        p[v] = std::clamp(b + jitter(rng) * spacing, 0.0, size[v]);
+        cloud.positions().push_back(
+            (p + Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng))).cast<float>());
+      }
+    }
+  }
+  return cloud;
 }
 
 }  // namespace asbuilt::measurement_testing
