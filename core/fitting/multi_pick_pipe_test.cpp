@@ -12,6 +12,7 @@
 #include "core/fitting/catalog_snap.h"
 #include "core/fitting/fitting_test_scenes.h"
 #include "core/fitting/pick_fit.h"
+#include "core/fitting/pipe_ends.h"
 #include "core/fitting/pipe_trimming.h"
 #include "core/fitting/rack_test_scene.h"
 #include "core/geometry/cloud_statistics.h"
@@ -216,6 +217,8 @@ struct RackErrors {
   std::vector<double> seen_end_mm;     // fitted end vs the true end, where the scan sees that end
   std::vector<double> open_end_mm;     // the same, only ends of pipes joined to no fitting
   std::vector<double> visible_end_mm;  // fitted end vs the extent of the pipe's own points
+  std::map<std::string, std::vector<double>> end_mm_at;  // seen-end errors by what the end joins
+  std::string end_log;
   int pipes = 0, nominal_right = 0, untestable = 0, refused = 0, hidden_ends = 0;
   std::string refusals;
 };
@@ -242,6 +245,11 @@ void RecordRack(const RackErrors& e) {
   put("open_ends", std::to_string(e.open_end_mm.size()));
   put("seen_ends", std::to_string(e.seen_end_mm.size()));
   put("visible_end_mm_median", std::to_string(Median(e.visible_end_mm)));
+  for (const auto& [joins, mm] : e.end_mm_at) {
+    put(("end_mm_max_at_" + joins).c_str(), std::to_string(Max(mm)));
+    put(("end_mm_median_at_" + joins).c_str(), std::to_string(Median(mm)));
+  }
+  put("end_log", e.end_log);
 }
 
 // The region a region-growing step would give a pick: the pipe, the
@@ -273,8 +281,30 @@ std::vector<PickSection> PicksOn(const PointCloud& cloud, const Cylinder& pipe, 
   return picks;
 }
 
-void CompareEnds(const PointCloud& cloud, const synth::ObjectTruth& object, const Cylinder& local, double length,
-                 const Cylinder& fit, const std::vector<TrimmedSegment>& segments, RackErrors& e) {
+// What a pipe's end at `end` (local) joins: the type of the connected
+// fitting whose truth touches it, else "open".
+std::string EndJoins(const synth::SceneTruth& truth, const synth::ObjectTruth& object, const Vector3d& end,
+                     const Vector3d& origin) {
+  for (int32_t id : object.connected_to) {
+    const synth::ObjectTruth& other = truth.objects[static_cast<size_t>(id)];
+    std::vector<Vector3d> ports;
+    if (other.elbow) ports = {other.elbow->start_point, other.elbow->end_point};
+    if (other.tee) ports = {other.tee->run.axis_point, other.tee->run.axis_point + other.tee->run.length * other.tee->run.direction};
+    if (other.reducer) ports = {other.reducer->axis_point, other.reducer->axis_point + other.reducer->length * other.reducer->direction};
+    if (other.flange) ports = {other.flange->axis_point - other.flange->hub_length * other.flange->direction,
+                               other.flange->axis_point + other.flange->hub_length * other.flange->direction,
+                               other.flange->axis_point + other.flange->thickness * other.flange->direction};
+    if (other.cylinder) ports = {other.cylinder->axis_point, other.cylinder->axis_point + other.cylinder->length * other.cylinder->direction};
+    for (const Vector3d& port : ports) {
+      if ((port - origin - end).norm() < 0.06) return std::string(synth::ObjectTypeName(other.type));
+    }
+  }
+  return "open";
+}
+
+void CompareEnds(const PointCloud& cloud, const synth::SceneTruth& scene, const synth::ObjectTruth& object,
+                 const Cylinder& local, double length, const Cylinder& fit, const std::vector<TrimmedSegment>& segments,
+                 RackErrors& e) {
   double seen0 = 1e9, seen1 = -1e9;
   for (uint32_t i = 0; i < cloud.size(); ++i) {
     if (cloud.object_ids()[i] != object.id) continue;
@@ -292,6 +322,11 @@ void CompareEnds(const PointCloud& cloud, const synth::ObjectTruth& object, cons
     if (std::abs(seen[k] - truth[k]) <= 0.01) {
       e.seen_end_mm.push_back(std::abs(ends[k] - truth[k]) * 1e3);
       if (object.connected_to.empty()) e.open_end_mm.push_back(e.seen_end_mm.back());
+      const Vector3d true_end = AxisPoint(fit, truth[k]);
+      const std::string joins = EndJoins(scene, object, true_end, cloud.origin());
+      e.end_mm_at[joins].push_back(e.seen_end_mm.back());
+      e.end_log += object.name + " " + (k ? "end" : "start") + " at " + joins + ": " +
+                   std::to_string((k ? ends[k] - truth[k] : truth[k] - ends[k]) * 1e3) + " mm (+ = long)\n";
     } else {
       ++e.hidden_ends;
     }
@@ -362,10 +397,12 @@ void FitRack(uint64_t seed, bool per_pick_fit, RackErrors& e, bool along_axis = 
     auto snap = SnapToCatalog(fit.radius);
     ASSERT_TRUE(snap.ok());
     if (snap->snapped() && snap->size->nominal == object.cylinder->nominal) ++e.nominal_right;
-    auto segments = TrimCylinder(cloud, r->fit.inliers, fit);
-    ASSERT_TRUE(segments.ok());
-    ASSERT_FALSE(segments->empty()) << object.name;
-    CompareEnds(cloud, object, local, object.cylinder->length, fit, *segments, e);
+    std::vector<Vector3d> pick_points;
+    for (const auto& pick : picks) pick_points.push_back(pick.section.point);
+    auto ends = TrimPipeEnds(cloud, *rack.tree, rack.scale, r->fit.inliers, fit, pick_points);
+    ASSERT_TRUE(ends.ok()) << ends.error().ToString();
+    ASSERT_FALSE(ends->segments.empty()) << object.name;
+    CompareEnds(cloud, truth, object, local, object.cylinder->length, fit, ends->segments, e);
   }
 }
 
@@ -420,9 +457,14 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFits) {
 // As the fit_pipes job runs it: per-pick sections, and growth along the
 // axis through the k-d tree (normals facing the axis) instead of inside a
 // region from the truth; picks that disagree are resolved by the pipe the
-// best-supported pick grows. Measured: 16 of 16 pipes, 0 refused, 16/16
-// nominal sizes, radius median 0.42 mm / max 1.52 mm, axis median 0.001 deg
-// / max 0.06 deg, open ends median 8.5 mm / max 17 mm.
+// best-supported pick grows; ends by TrimPipeEnds (cut at flange joints,
+// moved back at elbows and reducers). Measured: 16 of 16 pipes, 0 refused,
+// 16/16 nominal sizes, radius median 0.42 mm / max 1.52 mm, axis median
+// 0.001 deg / max 0.06 deg; seen ends median 8.5 mm (22 mm with trimming
+// alone); ends at elbows median 6.8 mm (one of 3 missed: 68 mm), at flange
+// joints 3-23 mm (metres before: the growth ran on into the next pipe), at
+// the reducer 7 mm; open ends median 8.3 mm. Ends at tees are not found
+// (an equal tee's run continues the cylinder): recorded, not bounded.
 TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   RackErrors e;
   FitRack(3, true, e, true);
@@ -435,6 +477,13 @@ TEST(MultiPickPipeRack, ScannedRackFromPerPickFitsGrownAlongTheAxis) {
   EXPECT_LE(Median(e.axis_deg), 0.1);
   EXPECT_LE(Max(e.axis_deg), 0.2);
   EXPECT_LE(Median(e.open_end_mm), 10.0);
+  EXPECT_LE(Median(e.seen_end_mm), 10.0);
+  ASSERT_FALSE(e.end_mm_at["flange"].empty());
+  EXPECT_LE(Max(e.end_mm_at["flange"]), 30.0) << e.end_log;
+  ASSERT_FALSE(e.end_mm_at["elbow"].empty());
+  EXPECT_LE(Median(e.end_mm_at["elbow"]), 10.0) << e.end_log;
+  ASSERT_FALSE(e.end_mm_at["reducer"].empty());
+  EXPECT_LE(Max(e.end_mm_at["reducer"]), 15.0) << e.end_log;
 }
 
 }  // namespace
