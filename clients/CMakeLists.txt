@@ -1,5 +1,5 @@
 # The clients of the AsBuilt API, one folder each (cli/: the `asbuilt`
-# command; the browser dashboard joins later). Executables land in build/bin
+# command; web/: the browser dashboard, built with node). Executables land in build/bin
 # beside asbuiltd and the tools.
 file(GLOB client_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS client_dirs)

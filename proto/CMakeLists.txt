@@ -8,7 +8,7 @@ find_package(gRPC CONFIG REQUIRED)
 
 # Files defining messages only, and files that also define a service.
 set(asbuilt_proto_messages common job_params)
-set(asbuilt_proto_services datasets jobs artifacts health)
+set(asbuilt_proto_services datasets jobs artifacts health views)
 
 set(proto_root "${CMAKE_CURRENT_SOURCE_DIR}")
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen")

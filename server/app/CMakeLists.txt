@@ -3,5 +3,5 @@
 asbuilt_module(server_app
   DEPS asbuilt::server_services asbuilt::server_jobs asbuilt::server_storage asbuilt::server_api asbuilt::proto
        asbuilt::common
-  PRIVATE_DEPS asbuilt::server_handlers asbuilt::server_inspect spdlog::spdlog
+  PRIVATE_DEPS asbuilt::server_handlers asbuilt::server_inspect asbuilt::server_views spdlog::spdlog
   TEST_DEPS asbuilt::io asbuilt::cloud)

@@ -26,6 +26,7 @@
 #include "server/storage/data_directory.h"
 #include "server/storage/sqlite_metadata_store.h"
 #include "server/storage/upload_staging.h"
+#include "server/views/view_service.h"
 
 namespace asbuilt::app {
 namespace {
@@ -87,6 +88,7 @@ class ServiceStackImpl final : public ServiceStack {
     job_options.on_submit = [this] { scheduler_->Wake(); };
     jobs_ = std::make_unique<services::JobServiceImpl>(*store_, *auth_, *streams_, job_options);
     artifacts_ = std::make_unique<services::ArtifactServiceImpl>(*store_, blobs_, *auth_, *streams_);
+    views_ = std::make_unique<views::ViewServiceImpl>(*store_, blobs_, *auth_);
     health_ = std::make_unique<api::HealthService>(std::string(api::ServerVersion()), [this] {
       api::QueueCounts counts;
       if (auto c = scheduler_->Counts(); c.ok()) {
@@ -124,6 +126,7 @@ class ServiceStackImpl final : public ServiceStack {
     builder.RegisterService(datasets_.get());
     builder.RegisterService(jobs_.get());
     builder.RegisterService(artifacts_.get());
+    builder.RegisterService(views_.get());
     builder.RegisterService(health_.get());
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
     // Status fix-up first, so the metrics count the code the client gets.
@@ -176,6 +179,7 @@ class ServiceStackImpl final : public ServiceStack {
   std::unique_ptr<services::DatasetServiceImpl> datasets_;
   std::unique_ptr<services::JobServiceImpl> jobs_;
   std::unique_ptr<services::ArtifactServiceImpl> artifacts_;
+  std::unique_ptr<views::ViewServiceImpl> views_;
   std::unique_ptr<api::HealthService> health_;
   RpcMetrics rpc_metrics_;
   std::thread sweeper_;

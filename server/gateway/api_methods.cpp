@@ -9,6 +9,7 @@
 #include "asbuilt/v1/datasets.pb.h"
 #include "asbuilt/v1/health.pb.h"
 #include "asbuilt/v1/jobs.pb.h"
+#include "asbuilt/v1/views.pb.h"
 
 namespace asbuilt::gateway {
 namespace {
@@ -25,6 +26,7 @@ void EnsureApiFilesLinked() {
     (void)v1::SubmitJobRequest::descriptor();
     (void)v1::ListArtifactsRequest::descriptor();
     (void)v1::HealthCheckRequest::descriptor();
+    (void)v1::GetViewIndexRequest::descriptor();
     return true;
   }();
   (void)linked;

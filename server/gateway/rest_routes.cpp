@@ -59,6 +59,11 @@ std::vector<RouteSpec> Specs() {
        R::kJson},
       {"GET", "/v1/jobs/{job_id}/artifacts/{name}", "/asbuilt.v1.ArtifactService/DownloadArtifact",
        B::kNone, "", {{"offset", "offset"}}, R::kRawBytes},
+      // ViewService.
+      {"GET", "/v1/datasets/{dataset_id}/view", "/asbuilt.v1.ViewService/GetViewIndex", B::kNone, "", {},
+       R::kJson},
+      {"POST", "/v1/datasets/{dataset_id}/view:tiles", "/asbuilt.v1.ViewService/GetViewTiles", B::kJson, "", {},
+       R::kNdjson},
       // HealthService (/healthz is served beside it, from the same RPC).
       {"GET", "/v1/health", "/asbuilt.v1.HealthService/Check", B::kNone, "", {}, R::kJson},
   };

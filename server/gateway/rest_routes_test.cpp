@@ -18,7 +18,8 @@ TEST(RestRoutes, EveryRpcButClientStreamingHasExactlyOneRoute) {
   for (const RestRoute& route : RestRoutes()) routed.insert(route.grpc_method);
   int rpcs = 0;
   for (const char* service_name : {"asbuilt.v1.DatasetService", "asbuilt.v1.JobService",
-                                   "asbuilt.v1.ArtifactService", "asbuilt.v1.HealthService"}) {
+                                   "asbuilt.v1.ArtifactService", "asbuilt.v1.HealthService",
+                                   "asbuilt.v1.ViewService"}) {
     const google::protobuf::ServiceDescriptor* service =
         google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(service_name);
     ASSERT_NE(service, nullptr) << service_name;
@@ -33,8 +34,8 @@ TEST(RestRoutes, EveryRpcButClientStreamingHasExactlyOneRoute) {
       }
     }
   }
-  EXPECT_EQ(rpcs, 17);  // 9 dataset + 5 job + 2 artifact + 1 health
-  EXPECT_EQ(RestRoutes().size(), 16u);
+  EXPECT_EQ(rpcs, 19);  // 9 dataset + 5 job + 2 artifact + 1 health + 2 view
+  EXPECT_EQ(RestRoutes().size(), 18u);
 }
 
 TEST(RestRoutes, StreamingKindsMatchTheMethods) {

@@ -1,0 +1,356 @@
+// The dashboard: header, datasets and jobs on the left, the viewer in the
+// middle, picks, results and the selected job on the right; keyboard
+// shortcuts; the token; hooks for the end-to-end test (window.__asbuilt).
+import { AsbuiltClient, type Vec3 } from "../api/client";
+import type { ApiError } from "../api/errors";
+import { browserResumeStore, Uploader } from "../api/uploader";
+import type { Dataset } from "../gen/asbuilt/v1/datasets";
+import { JobState, JobType, type Job } from "../gen/asbuilt/v1/jobs";
+import { PickGroups, toGlobal, type SeedTarget } from "../picks/pick_groups";
+import type { ColorMode } from "../viewer/colors";
+import { Viewer } from "../viewer/viewer";
+import { DatasetsPanel } from "./datasets_panel";
+import { clear, h } from "./dom";
+import * as fmt from "./format";
+import { inputDataset, JobsPanel } from "./jobs_panel";
+import { helpDialog, tokenDialog } from "./modal";
+import { PicksPanel } from "./picks_panel";
+import { ViewController, type ViewStatus } from "./view_controller";
+
+type Tool = "orbit" | "pipe" | SeedTarget;
+
+const TOKEN_KEY = "asbuilt.token";
+const COLOR_MODES: [ColorMode, string][] = [["height", "Height"], ["intensity", "Intensity"], ["rgb", "RGB"], ["segment", "Segment"], ["class", "Class"]];
+
+export class App {
+  private client: AsbuiltClient;
+  private readonly picks = new PickGroups();
+  private readonly viewer: Viewer;
+  private readonly view: ViewController;
+  private readonly datasets: DatasetsPanel;
+  private readonly jobs: JobsPanel;
+  private readonly toasts = h("div", { class: "toasts" });
+  private readonly statusBar = h("div", { class: "statusbar", "data-testid": "statusbar" });
+  private readonly resultsBox = h("div", { class: "results", "data-testid": "results" });
+  private readonly toolButtons = new Map<Tool, HTMLButtonElement>();
+  private readonly colorSelect = h("select", { class: "select", title: "Colour (1–5)", "data-testid": "color-mode" });
+  private readonly serverBadge = h("span", { class: "server-badge" }, "connecting…");
+  private readonly viewerTitle = h("div", { class: "viewer-title" }, "No dataset open");
+  private tool: Tool = "orbit";
+  private token: string;
+
+  constructor(root: HTMLElement) {
+    this.token = localStorage.getItem(TOKEN_KEY) ?? "";
+    this.client = this.makeClient();
+    const viewport = h("div", { class: "viewport", "data-testid": "viewport" });
+    this.viewer = new Viewer(viewport);
+    this.view = new ViewController(this.client, this.viewer, this.picks);
+    this.view.onStatus = (s) => this.showStatus(s);
+    this.view.onError = (e) => this.error(e);
+    this.viewer.onPick = (_hit, local) => this.picked(local);
+    this.datasets = new DatasetsPanel(this.client, () => new Uploader(this.client, browserResumeStore()), {
+      open: (d) => void this.open(d),
+      notify: (m, k) => this.notify(m, k),
+      uploaded: (d) => void this.client.viewIndex(d.id).catch(() => undefined), // builds the view while the user looks
+    });
+    this.jobs = new JobsPanel(this.client, {
+      notify: (m, k) => this.notify(m, k),
+      datasetName: (id) => this.datasets.dataset(id)?.name ?? id,
+      finished: (j) => this.jobFinished(j),
+      showResults: (j) => void this.showResults(j),
+    });
+    root.append(this.layout(viewport));
+    this.showStatus(null);
+    this.renderResults();
+    document.addEventListener("keydown", (e) => this.key(e));
+    this.exposeTestHooks();
+  }
+
+  private makeClient(): AsbuiltClient {
+    return new AsbuiltClient({ baseUrl: "", token: this.token });
+  }
+
+  async start(): Promise<void> {
+    try {
+      const version = await this.client.version();
+      this.serverBadge.textContent = `asbuiltd ${version}`;
+      this.serverBadge.classList.add("ok");
+    } catch (e) {
+      this.serverBadge.textContent = "server unreachable";
+      this.serverBadge.classList.add("bad");
+      this.error(e as Error);
+      return;
+    }
+    await Promise.all([this.datasets.refresh(), this.jobs.refresh()]);
+    const wanted = new URLSearchParams(location.search).get("dataset");
+    const d = wanted ? this.datasets.dataset(wanted) : undefined;
+    if (d) await this.open(d);
+  }
+
+  private layout(viewport: HTMLElement): HTMLElement {
+    const tokenButton = h("button", { class: "btn ghost small", title: "API token" }, "Token");
+    tokenButton.addEventListener("click", () => void this.askToken(""));
+    const help = h("button", { class: "btn ghost small", title: "Keyboard shortcuts (?)" }, "?");
+    help.addEventListener("click", helpDialog);
+    const header = h("header", { class: "topbar" }, h("div", { class: "brand" }, h("span", { class: "logo" }, "◆"), h("span", {}, "AsBuilt"), h("span", { class: "brand-sub" }, "Scan to model")), h("div", { class: "topbar-right" }, this.serverBadge, tokenButton, help));
+    const toolbar = this.toolbar();
+    const picksPanel = new PicksPanel(this.picks, { fitPipes: () => void this.fitPipes(), measure: () => void this.measure(), seedMode: (t) => this.setTool(t) });
+    const left = h("aside", { class: "sidebar left" }, this.datasets.element, this.jobs.element);
+    const center = h("main", { class: "center" }, h("div", { class: "viewer-head" }, this.viewerTitle, toolbar), viewport, this.statusBar);
+    const right = h(
+      "aside",
+      { class: "sidebar right" },
+      picksPanel.element,
+      h("section", { class: "panel" }, h("header", { class: "panel-head" }, h("h2", {}, "Results")), this.resultsBox),
+      h("section", { class: "panel grow" }, h("header", { class: "panel-head" }, h("h2", {}, "Job")), this.jobs.detail),
+    );
+    return h("div", { class: "app" }, header, h("div", { class: "workspace" }, left, center, right), this.toasts);
+  }
+
+  private toolbar(): HTMLElement {
+    const tools: [Tool, string, string][] = [["orbit", "Orbit", "O"], ["pipe", "Pipe", "P"], ["ground", "Ground", "G"], ["component", "Component", "C"]];
+    const group = h("div", { class: "seg" });
+    for (const [tool, label, key] of tools) {
+      const b = h("button", { class: "seg-btn", title: tool === "pipe" ? "Pick points on a pipe (P)" : `${label} (${key})`, "data-testid": `tool-${tool}` }, label, h("kbd", {}, key));
+      b.addEventListener("click", () => this.setTool(tool));
+      this.toolButtons.set(tool, b);
+      group.append(b);
+    }
+    for (const [mode, label] of COLOR_MODES) this.colorSelect.append(h("option", { value: mode }, label));
+    this.colorSelect.addEventListener("change", () => this.setColor(this.colorSelect.value as ColorMode));
+    const frame = h("button", { class: "btn small", title: "Frame all (F)" }, "Frame");
+    frame.addEventListener("click", () => this.view.frameAll());
+    this.setTool("orbit");
+    return h("div", { class: "toolbar" }, group, this.colorSelect, frame);
+  }
+
+  private setTool(tool: Tool): void {
+    this.tool = tool;
+    for (const [t, b] of this.toolButtons) b.classList.toggle("active", t === tool);
+    this.viewer.picking = tool !== "orbit";
+    this.viewer.renderer.domElement.style.cursor = tool === "orbit" ? "grab" : "crosshair";
+  }
+
+  private setColor(mode: ColorMode): void {
+    const layer = this.view.layer;
+    if (!layer) return;
+    if (!layer.availableModes().includes(mode)) {
+      this.notify(`This cloud has no ${mode} channel`);
+      this.colorSelect.value = layer.mode;
+      return;
+    }
+    layer.setMode(mode);
+    this.colorSelect.value = mode;
+    this.viewer.requestRender();
+  }
+
+  private async open(d: Dataset): Promise<void> {
+    this.datasets.select(d.id);
+    this.viewerTitle.textContent = d.name;
+    try {
+      await this.view.open(d);
+      const layer = this.view.layer!;
+      for (const option of Array.from(this.colorSelect.options)) option.disabled = !layer.availableModes().includes(option.value as ColorMode);
+      this.colorSelect.value = layer.mode;
+      this.renderResults();
+    } catch (e) {
+      this.error(e as Error);
+    }
+  }
+
+  private picked(local: Vec3): void {
+    const pick = { local, global: toGlobal(this.view.origin, local) };
+    try {
+      if (this.tool === "pipe") this.picks.addPipePick(pick);
+      else if (this.tool === "ground" || this.tool === "component") {
+        this.picks.setSeed(this.tool, pick);
+        this.setTool(this.tool === "ground" && !this.picks.seed("component") ? "component" : "orbit");
+      }
+    } catch (e) {
+      this.notify((e as Error).message, "error");
+    }
+  }
+
+  private currentDataset(): string | null {
+    return this.view.status?.datasetId ?? null;
+  }
+
+  private async fitPipes(): Promise<void> {
+    const id = this.currentDataset();
+    if (!id) return this.notify("Open a point cloud first", "error");
+    try {
+      const job = await this.client.submitFitPipes(id, this.picks.fitPipesObjects(), `fit ${this.picks.objects.length} pipe(s)`);
+      this.notify(`Submitted fit_pipes (${job.id})`);
+      this.jobs.add(job);
+    } catch (e) {
+      this.error(e as Error);
+    }
+  }
+
+  private async measure(): Promise<void> {
+    const id = this.currentDataset();
+    if (!id) return this.notify("Open a point cloud first", "error");
+    try {
+      const { ground, component } = this.picks.measureSeeds();
+      const job = await this.client.submitMeasure(id, ground, component, "measure");
+      this.notify(`Submitted measure (${job.id})`);
+      this.jobs.add(job);
+    } catch (e) {
+      this.error(e as Error);
+    }
+  }
+
+  private jobFinished(job: Job): void {
+    const label = job.state === JobState.SUCCEEDED ? "succeeded" : job.state === JobState.FAILED ? `failed: ${job.error?.reason ?? ""}` : "was cancelled";
+    this.notify(`Job ${job.id} ${label}`, job.state === JobState.FAILED ? "error" : "info");
+    if (job.state === JobState.SUCCEEDED && job.id === this.jobs.selectedId) void this.showResults(job, true);
+    void this.datasets.refresh();
+  }
+
+  private async showResults(job: Job, frame = false): Promise<void> {
+    if (job.type !== JobType.FIT_PIPES || inputDataset(job) !== this.currentDataset()) return;
+    try {
+      await this.view.showFitResults(job);
+      if (frame) this.view.frameResults();
+      this.renderResults();
+    } catch (e) {
+      this.error(e as Error);
+    }
+  }
+
+  private renderResults(): void {
+    clear(this.resultsBox);
+    const r = this.view.results;
+    if (!r) {
+      this.resultsBox.append(h("div", { class: "empty" }, "Fitted pipes appear here and on the points when a job finishes."));
+      return;
+    }
+    const table = h("table", { class: "result-table" }, h("tr", {}, h("th", {}, "Object"), h("th", {}, "Size"), h("th", {}, "OD fit")));
+    for (const p of r.pipes) {
+      const refused = p.verdict.startsWith("refused");
+      table.append(
+        h("tr", { class: refused ? "refused" : "", "data-testid": "result-row", "data-id": p.id, "data-size": p.size ?? "" }, h("td", {}, p.id), h("td", {}, refused ? p.verdict : (p.size ?? "unsnapped")), h("td", { class: "mono" }, p.radius !== null ? fmt.millimetres(2 * p.radius) : "—")),
+      );
+    }
+    this.resultsBox.append(table, h("div", { class: "id" }, `from ${r.jobId}`));
+  }
+
+  private showStatus(s: ViewStatus | null): void {
+    clear(this.statusBar);
+    if (!s) {
+      this.statusBar.append(h("span", {}, "Open a point cloud from the list on the left."));
+      return;
+    }
+    const o = this.view.origin;
+    this.statusBar.append(
+      h("span", {}, h("b", {}, fmt.count(s.loadedPoints)), ` of ${fmt.count(s.totalPoints)} points`),
+      h("span", {}, `${s.loadedTiles} / ${s.tiles} tiles`),
+      h("span", {}, s.firstPointsMs !== null ? `first points ${(s.firstPointsMs / 1000).toFixed(2)} s${s.builtNow ? " (view built)" : ""}` : "loading view…"),
+      h("span", { class: "mono" }, `origin ${o.map((v) => v.toFixed(3)).join(", ")}`),
+    );
+  }
+
+  notify(message: string, kind: "error" | "info" = "info"): void {
+    const toast = h("div", { class: `toast ${kind}`, "data-testid": `toast-${kind}` }, message);
+    this.toasts.append(toast);
+    setTimeout(() => toast.remove(), kind === "error" ? 9000 : 4000);
+  }
+
+  private error(e: Error): void {
+    const api = e as ApiError;
+    if (api.unauthenticated) {
+      void this.askToken(api.message);
+      return;
+    }
+    this.notify(e.message, "error");
+  }
+
+  private async askToken(reason: string): Promise<void> {
+    const token = await tokenDialog(this.token, reason);
+    if (token === null) return;
+    this.token = token;
+    if (token) localStorage.setItem(TOKEN_KEY, token);
+    else localStorage.removeItem(TOKEN_KEY);
+    this.client = this.makeClient();
+    this.datasets.setClient(this.client);
+    this.jobs.setClient(this.client);
+    this.view.setClient(this.client);
+    await this.start();
+  }
+
+  private key(e: KeyboardEvent): void {
+    const target = e.target as HTMLElement;
+    if (target.closest("input, select, textarea, .modal")) return;
+    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    const k = e.key;
+    const actions: Record<string, () => void> = {
+      o: () => this.setTool("orbit"),
+      p: () => this.setTool("pipe"),
+      g: () => this.setTool("ground"),
+      c: () => this.setTool("component"),
+      n: () => void this.picks.newObject(),
+      f: () => this.view.frameAll(),
+      u: () => this.datasets.chooseFiles(),
+      m: () => void this.measure(),
+      Enter: () => void this.fitPipes(),
+      Backspace: () => this.picks.undo(),
+      Escape: () => this.setTool("orbit"),
+      "?": helpDialog,
+      "+": () => this.pointSize(1),
+      "=": () => this.pointSize(1),
+      "-": () => this.pointSize(-1),
+    };
+    const mode = COLOR_MODES[Number(k) - 1];
+    const action = actions[k.length === 1 ? k.toLowerCase() : k] ?? actions[k] ?? (mode ? () => this.setColor(mode[0]) : undefined);
+    if (!action) return;
+    e.preventDefault();
+    action();
+  }
+
+  private pointSize(step: number): void {
+    const layer = this.view.layer;
+    if (!layer) return;
+    layer.pointSize = Math.min(12, Math.max(1, layer.pointSize + step * 0.5));
+    this.viewer.requestRender();
+  }
+
+  // For tests and benchmarks: read state, and project world points to the
+  // page so a test can click where a known point is drawn (the click itself
+  // goes through the real pointer handling and picking).
+  private exposeTestHooks(): void {
+    (window as unknown as { __asbuilt: unknown }).__asbuilt = {
+      status: () => this.view.status && { ...this.view.status, loadedPoints: this.view.loader?.loadedPoints ?? 0, loadedTiles: this.view.loader?.loaded.size ?? 0 },
+      results: () => this.view.results && { ...this.view.results, cylinders: this.viewer.cylinderCount },
+      picks: () => this.picks.objects.map((o) => ({ id: o.id, picks: o.picks.map((p) => p.global) })),
+      origin: () => this.view.origin,
+      projectGlobal: (g: Vec3) => {
+        const s = this.viewer.project(this.view.toLocal(g));
+        if (!s) return null;
+        const rect = this.viewer.renderer.domElement.getBoundingClientRect();
+        return { x: rect.left + s.x, y: rect.top + s.y };
+      },
+      pickAtGlobal: (g: Vec3) => {
+        const s = this.viewer.project(this.view.toLocal(g));
+        const hit = s && this.viewer.pickAt(s.x, s.y);
+        return hit ? toGlobal(this.view.origin, hit.local) : null;
+      },
+      // Where a click lands on a point of segment `objectId` near `near`
+      // (global): the first candidate the viewer's own picking resolves to
+      // that segment, as page coordinates; null when none is pickable.
+      clickableOn: (objectId: number, near: Vec3, radius: number) => {
+        const layer = this.view.layer;
+        if (!layer) return null;
+        const rect = this.viewer.renderer.domElement.getBoundingClientRect();
+        for (const local of layer.pointsOfObject(objectId, this.view.toLocal(near), radius, 40)) {
+          const s = this.viewer.project(local);
+          if (!s || s.x < 0 || s.y < 0 || s.x > rect.width || s.y > rect.height) continue;
+          const hit = this.viewer.pickAt(s.x, s.y);
+          if (hit && layer.objectIdAt(hit.layer, hit.index) === objectId) return { x: rect.left + s.x, y: rect.top + s.y };
+        }
+        return null;
+      },
+      setView: (position: Vec3, target: Vec3) => this.viewer.setView(this.view.toLocal(position), this.view.toLocal(target)),
+      jobState: (id: string) => this.jobs.job(id)?.state,
+    };
+  }
+}

@@ -1,0 +1,196 @@
+// One open dataset in the viewer: its LOD view streamed into a PointLayer,
+// the pick markers, and a finished job's results drawn over the points.
+import type { AsbuiltClient, Vec3 } from "../api/client";
+import type { Dataset } from "../gen/asbuilt/v1/datasets";
+import type { Job } from "../gen/asbuilt/v1/jobs";
+import { LodLoader, type TilePart } from "../viewer/lod_loader";
+import { PointLayer } from "../viewer/point_layer";
+import type { Viewer } from "../viewer/viewer";
+import type { PickGroups } from "../picks/pick_groups";
+import { isRefused, parseFitReport, sizeLabel, type PipeResult } from "../results/fit_report";
+import { escapeHtml } from "./dom";
+import { objectColor } from "./picks_panel";
+
+export interface ViewStatus {
+  datasetId: string;
+  name: string;
+  totalPoints: number;
+  loadedPoints: number;
+  tiles: number;
+  loadedTiles: number;
+  openedAt: number;       // performance.now() when open() was called
+  firstPointsMs: number | null;  // from open() to the first frame with points
+  indexMs: number | null;
+  builtNow: boolean;
+}
+
+export interface DrawnResult {
+  jobId: string;
+  pipes: { id: string; size: string | null; radius: number | null; verdict: string }[];
+}
+
+export class ViewController {
+  loader: LodLoader | null = null;
+  layer: PointLayer | null = null;
+  status: ViewStatus | null = null;
+  results: DrawnResult | null = null;
+  private updateTimer = 0;
+  onStatus: (s: ViewStatus) => void = () => {};
+  onError: (e: Error) => void = () => {};
+  private firstPending = false;
+  private shownPipes: PipeResult[] = [];
+
+  constructor(
+    private client: AsbuiltClient,
+    readonly viewer: Viewer,
+    private readonly picks: PickGroups,
+  ) {
+    viewer.onCameraChange = () => this.scheduleUpdate();
+    viewer.onRender = () => this.rendered();
+    picks.onChange(() => this.drawPicks());
+  }
+
+  setClient(client: AsbuiltClient): void {
+    this.client = client;
+  }
+
+  get origin(): Vec3 {
+    return this.loader?.index ? this.loader.origin : [0, 0, 0];
+  }
+
+  async open(dataset: Dataset): Promise<void> {
+    this.close();
+    this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false };
+    this.onStatus(this.status);
+    const loader = new LodLoader(this.client, dataset.id, { addTilePart: (p) => this.addPart(p) });
+    this.loader = loader;
+    loader.onError = (e) => this.onError(e as Error);
+    loader.onIdle = () => this.publish();
+    const index = await loader.open();
+    if (this.loader !== loader) return;
+    const origin = loader.origin;
+    const b = index.bounds!;
+    const min: Vec3 = [b.min!.x - origin[0], b.min!.y - origin[1], b.min!.z - origin[2]];
+    const max: Vec3 = [b.max!.x - origin[0], b.max!.y - origin[1], b.max!.z - origin[2]];
+    this.layer = new PointLayer([min[2], max[2]], index.channels);
+    this.viewer.setLayer(this.layer);
+    this.viewer.frame(min, max);
+    Object.assign(this.status, { totalPoints: index.pointCount, tiles: index.tiles.length, indexMs: performance.now() - this.status.openedAt, builtNow: index.builtNow });
+    this.publish();
+    this.drawPicks();
+    void loader.update(this.viewer.cameraView());
+  }
+
+  close(): void {
+    this.loader?.dispose();
+    this.loader = null;
+    this.viewer.setLayer(null);
+    this.layer = null;
+    this.status = null;
+    this.results = null;
+    this.shownPipes = [];
+    this.viewer.clearResults();
+    this.picks.clear();
+  }
+
+  frameAll(): void {
+    const index = this.loader?.index;
+    if (!index) return;
+    const o = this.origin;
+    const b = index.bounds!;
+    this.viewer.frame([b.min!.x - o[0], b.min!.y - o[1], b.min!.z - o[2]], [b.max!.x - o[0], b.max!.y - o[1], b.max!.z - o[2]]);
+  }
+
+  private addPart(part: TilePart): void {
+    if (!this.layer || !this.status) return;
+    this.layer.addTilePart(part);
+    if (this.status.firstPointsMs === null) this.firstPending = true;
+    this.viewer.requestRender();
+  }
+
+  private rendered(): void {
+    if (this.firstPending && this.status && this.status.firstPointsMs === null) {
+      this.firstPending = false;
+      this.status.firstPointsMs = performance.now() - this.status.openedAt;
+      this.publish();
+    }
+  }
+
+  private publish(): void {
+    if (!this.status || !this.loader) return;
+    this.status.loadedPoints = this.loader.loadedPoints;
+    this.status.loadedTiles = this.loader.loaded.size;
+    this.onStatus(this.status);
+  }
+
+  private scheduleUpdate(): void {
+    if (!this.loader?.index) return;
+    clearTimeout(this.updateTimer);
+    this.updateTimer = window.setTimeout(() => {
+      if (this.loader) void this.loader.update(this.viewer.cameraView()).then(() => this.publish());
+    }, 150);
+  }
+
+  toLocal(g: Vec3): Vec3 {
+    const o = this.origin;
+    return [g[0] - o[0], g[1] - o[1], g[2] - o[2]];
+  }
+
+  drawPicks(): void {
+    const markers: { local: Vec3; color: number; label?: string }[] = [];
+    for (const o of this.picks.objects) {
+      o.picks.forEach((p, i) => markers.push({ local: p.local, color: objectColor(o.id), label: i === 0 ? escapeHtml(o.id) : undefined }));
+    }
+    const ground = this.picks.seed("ground");
+    const component = this.picks.seed("component");
+    if (ground) markers.push({ local: ground.local, color: 0x8ce99a, label: "ground" });
+    if (component) markers.push({ local: component.local, color: 0xffa8a8, label: "component" });
+    this.viewer.setMarkers(markers);
+  }
+
+  // Draws a finished fit_pipes job's cylinders (nominal size labels) and its
+  // refused picks (with the reason).
+  async showFitResults(job: Job): Promise<void> {
+    const report = job.artifacts.find((a) => a.name === "report.json");
+    if (!report) return;
+    const bytes = await this.client.downloadArtifact(job.id, "report.json");
+    const pipes = parseFitReport(new TextDecoder().decode(bytes));
+    this.viewer.clearResults();
+    for (const p of pipes) this.drawPipe(p);
+    this.shownPipes = pipes;
+    this.results = {
+      jobId: job.id,
+      pipes: pipes.map((p) => ({ id: p.id, size: p.nominal?.size ?? null, radius: p.radius, verdict: p.verdict })),
+    };
+  }
+
+  // Frames the fitted cylinders (and refused picks) of the shown results.
+  frameResults(): void {
+    const points: Vec3[] = [];
+    for (const p of this.shownPipes) {
+      for (const s of p.segments) points.push(this.toLocal(s.start), this.toLocal(s.end));
+      for (const q of p.picks) points.push(this.toLocal(q));
+    }
+    if (points.length === 0) return;
+    const min: Vec3 = [Infinity, Infinity, Infinity];
+    const max: Vec3 = [-Infinity, -Infinity, -Infinity];
+    for (const q of points) for (let a = 0; a < 3; a++) (min[a] = Math.min(min[a], q[a] - 0.3)), (max[a] = Math.max(max[a], q[a] + 0.3));
+    this.viewer.frame(min, max);
+  }
+
+  private drawPipe(p: PipeResult): void {
+    const color = objectColor(p.id);
+    if (isRefused(p) || p.radius === null) {
+      const at = p.picks[0];
+      if (at) this.viewer.addLabel(this.toLocal(at), `<b>${escapeHtml(p.id)}</b> ${escapeHtml(p.verdict)}`, "result-label refused");
+      return;
+    }
+    for (const s of p.segments) this.viewer.addCylinder(this.toLocal(s.start), this.toLocal(s.end), p.radius, color);
+    const first = p.segments[0];
+    if (first) {
+      const mid: Vec3 = [(first.start[0] + first.end[0]) / 2, (first.start[1] + first.end[1]) / 2, (first.start[2] + first.end[2]) / 2 + p.radius];
+      const flagged = p.verdict.startsWith("flagged") ? ` <span class="flag">${escapeHtml(p.verdict)}</span>` : "";
+      this.viewer.addLabel(this.toLocal(mid), `<b>${escapeHtml(p.id)}</b> ${escapeHtml(sizeLabel(p))}${flagged}`, "result-label");
+    }
+  }
+}

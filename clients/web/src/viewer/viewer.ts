@@ -1,0 +1,262 @@
+// The 3D view: a three.js scene in the dataset's local frame (z up), orbit
+// controls, render on demand, click picking through pickPoint, markers for
+// picks and the results drawn over the points, with HTML labels that follow
+// their anchor points.
+import * as THREE from "three";
+import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+import type { Vec3 } from "../api/client";
+import type { CameraView } from "./lod_loader";
+import { pickPoint, projectToScreen, type PickHit } from "./picking";
+import type { PointLayer } from "./point_layer";
+
+export const PICK_TOLERANCE_PX = 8;
+
+interface Label {
+  anchor: Vec3;
+  element: HTMLElement;
+}
+
+export class Viewer {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly camera = new THREE.PerspectiveCamera(50, 1, 0.05, 5000);
+  readonly controls: OrbitControls;
+  private layer: PointLayer | null = null;
+  private readonly markers = new THREE.Group();
+  private readonly results = new THREE.Group();
+  private readonly labels: Label[] = [];
+  private readonly labelLayer: HTMLElement;
+  private renderQueued = false;
+  private down: { x: number; y: number } | null = null;
+  picking = false;
+  onPick: (hit: PickHit, local: Vec3) => void = () => {};
+  onCameraChange: () => void = () => {};
+  onRender: () => void = () => {};
+
+  constructor(private readonly container: HTMLElement) {
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.setClearColor(0x0f1318);
+    container.appendChild(this.renderer.domElement);
+    this.labelLayer = document.createElement("div");
+    this.labelLayer.className = "label-layer";
+    container.appendChild(this.labelLayer);
+    this.camera.up.set(0, 0, 1);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = false;
+    this.controls.screenSpacePanning = true;
+    this.controls.addEventListener("change", () => {
+      this.requestRender();
+      this.onCameraChange();
+    });
+    this.scene.add(this.markers, this.results);
+    this.scene.add(new THREE.HemisphereLight(0xdde8ff, 0x30343a, 2.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.2);
+    sun.position.set(1, -2, 3);
+    this.scene.add(sun);
+    new ResizeObserver(() => this.resize()).observe(container);
+    this.resize();
+    const canvas = this.renderer.domElement;
+    canvas.addEventListener("pointerdown", (e) => (this.down = { x: e.clientX, y: e.clientY }));
+    canvas.addEventListener("pointerup", (e) => this.pointerUp(e));
+  }
+
+  private resize(): void {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.renderer.domElement.style.width = `${w}px`;
+    this.renderer.domElement.style.height = `${h}px`;
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.requestRender();
+    this.onCameraChange();
+  }
+
+  get size(): { width: number; height: number } {
+    return { width: this.renderer.domElement.clientWidth, height: this.renderer.domElement.clientHeight };
+  }
+
+  setLayer(layer: PointLayer | null): void {
+    if (this.layer) {
+      this.scene.remove(this.layer.group);
+      this.layer.dispose();
+    }
+    this.layer = layer;
+    if (layer) this.scene.add(layer.group);
+    this.requestRender();
+  }
+
+  // Looks at the box from the south-west, above, so a rack reads at once.
+  frame(min: Vec3, max: Vec3): void {
+    const c = new THREE.Vector3((min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2);
+    const r = Math.max(0.5, new THREE.Vector3(max[0] - min[0], max[1] - min[1], max[2] - min[2]).length() / 2);
+    const distance = r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 0.9;
+    this.camera.position.copy(c).add(new THREE.Vector3(-0.45, -0.75, 0.48).normalize().multiplyScalar(distance));
+    this.camera.near = Math.max(0.01, distance / 2000);
+    this.camera.far = distance * 20;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(c);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  setView(position: Vec3, target: Vec3): void {
+    this.camera.position.set(...position);
+    this.controls.target.set(...target);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  requestRender(): void {
+    if (this.renderQueued) return;
+    this.renderQueued = true;
+    requestAnimationFrame(() => {
+      this.renderQueued = false;
+      this.renderNow();
+    });
+  }
+
+  renderNow(): void {
+    this.renderer.render(this.scene, this.camera);
+    this.placeLabels();
+    this.onRender();
+  }
+
+  private viewProjection(): Float32Array {
+    this.camera.updateMatrixWorld();
+    const m = new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse);
+    return Float32Array.from(m.elements);
+  }
+
+  // Screen position (CSS px, relative to the canvas) of a local point.
+  project(local: Vec3): { x: number; y: number } | null {
+    const { width, height } = this.size;
+    return projectToScreen(this.viewProjection(), width, height, local);
+  }
+
+  private pointerUp(e: PointerEvent): void {
+    const down = this.down;
+    this.down = null;
+    if (!this.picking || !this.layer || e.button !== 0 || !down) return;
+    if (Math.hypot(e.clientX - down.x, e.clientY - down.y) > 4) return; // a drag orbits, not picks
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const hit = this.pickAt(e.clientX - rect.left, e.clientY - rect.top);
+    if (hit) this.onPick(hit, hit.local);
+  }
+
+  pickAt(x: number, y: number): PickHit | null {
+    if (!this.layer) return null;
+    const { width, height } = this.size;
+    return pickPoint(this.layer.pickables(), this.viewProjection(), width, height, x, y, PICK_TOLERANCE_PX);
+  }
+
+  cameraView(): CameraView {
+    const frustum = new THREE.Frustum().setFromProjectionMatrix(
+      new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse),
+    );
+    const box = new THREE.Box3();
+    const p = this.camera.position;
+    return {
+      position: [p.x, p.y, p.z],
+      pixelsPerRadian: this.size.height / THREE.MathUtils.degToRad(this.camera.fov),
+      visible: (min, max) => frustum.intersectsBox(box.set(new THREE.Vector3(...min), new THREE.Vector3(...max))),
+    };
+  }
+
+  // ---- overlays ----
+  addLabel(anchor: Vec3, html: string, className: string): HTMLElement {
+    const element = document.createElement("div");
+    element.className = `label ${className}`;
+    element.innerHTML = html;
+    this.labelLayer.appendChild(element);
+    this.labels.push({ anchor, element });
+    this.requestRender();
+    return element;
+  }
+
+  private placeLabels(): void {
+    const { width, height } = this.size;
+    const vp = this.viewProjection();
+    for (const l of this.labels) {
+      const s = projectToScreen(vp, width, height, l.anchor);
+      const shown = s !== null && s.x >= 0 && s.y >= 0 && s.x <= width && s.y <= height;
+      l.element.style.display = shown ? "" : "none";
+      if (s) l.element.style.transform = `translate(${Math.round(s.x)}px, ${Math.round(s.y)}px)`;
+    }
+  }
+
+  private clearLabels(className: string): void {
+    for (let i = this.labels.length - 1; i >= 0; i--) {
+      if (this.labels[i].element.classList.contains(className)) {
+        this.labels[i].element.remove();
+        this.labels.splice(i, 1);
+      }
+    }
+  }
+
+  setMarkers(markers: { local: Vec3; color: number; label?: string }[]): void {
+    disposeChildren(this.markers);
+    this.clearLabels("pick-label");
+    const size = this.markerSize();
+    for (const m of markers) {
+      const mesh = new THREE.Mesh(
+        new THREE.SphereGeometry(size, 16, 12),
+        new THREE.MeshBasicMaterial({ color: m.color, depthTest: false, transparent: true, opacity: 0.95 }),
+      );
+      mesh.renderOrder = 10;
+      mesh.position.set(...m.local);
+      this.markers.add(mesh);
+      if (m.label) this.addLabel(m.local, m.label, "pick-label");
+    }
+    this.requestRender();
+  }
+
+  private markerSize(): number {
+    const d = this.camera.position.distanceTo(this.controls.target);
+    return Math.max(0.004, d * 0.004);
+  }
+
+  // Cylinders drawn over the points (meshes; their edge lines are not counted).
+  get cylinderCount(): number {
+    return this.results.children.filter((c) => (c as THREE.Mesh).isMesh).length;
+  }
+
+  clearResults(): void {
+    disposeChildren(this.results);
+    this.clearLabels("result-label");
+    this.requestRender();
+  }
+
+  addCylinder(start: Vec3, end: Vec3, radius: number, color: number): void {
+    const a = new THREE.Vector3(...start);
+    const b = new THREE.Vector3(...end);
+    const length = a.distanceTo(b);
+    if (!(length > 0) || !(radius > 0)) return;
+    const geometry = new THREE.CylinderGeometry(radius, radius, length, 40, 1, true);
+    const mesh = new THREE.Mesh(
+      geometry,
+      new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.55, side: THREE.DoubleSide, depthWrite: false }),
+    );
+    mesh.position.copy(a).add(b).multiplyScalar(0.5);
+    mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), b.clone().sub(a).normalize());
+    const edges = new THREE.LineSegments(
+      new THREE.EdgesGeometry(new THREE.CylinderGeometry(radius, radius, length, 40, 1, true), 30),
+      new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.9 }),
+    );
+    edges.position.copy(mesh.position);
+    edges.quaternion.copy(mesh.quaternion);
+    mesh.renderOrder = 5;
+    this.results.add(mesh, edges);
+    this.requestRender();
+  }
+}
+
+function disposeChildren(group: THREE.Group): void {
+  for (const child of [...group.children]) {
+    group.remove(child);
+    const mesh = child as THREE.Mesh;
+    mesh.geometry?.dispose();
+    (mesh.material as THREE.Material | undefined)?.dispose?.();
+  }
+}

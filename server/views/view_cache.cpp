@@ -1,0 +1,86 @@
+#include "server/views/view_cache.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "core/io/cloud_io.h"
+
+namespace asbuilt::views {
+namespace {
+
+ReadAt ReaderOf(const storage::BlobReader& blob) {
+  return [&blob](uint64_t offset, void* buffer, size_t n) { return blob.ReadAt(offset, buffer, n); };
+}
+
+Result<PointCloud> ReadCloud(const std::filesystem::path& path, const std::string& what) {
+  io::ReadOptions options;
+  options.non_finite = io::NonFinitePolicy::kDrop;  // a viewer shows what can be shown
+  auto read = io::ReadPointCloud(path.string(), options);
+  if (!read.ok()) return MakeError(read.error().code, what + ": " + read.error().message);
+  return std::move(read->cloud);
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const CachedView>> ViewCache::Load(const std::string& key) {
+  {
+    std::lock_guard<std::mutex> lock(loaded_mutex_);
+    if (auto it = loaded_.find(key); it != loaded_.end() && blobs_.Exists(it->second->sha256)) return it->second;
+  }
+  auto entry = store_.GetDerivedBlob(key);
+  if (!entry.ok()) return entry.error();
+  if (!entry->has_value()) return MakeError(ErrorCode::kNotFound, "no cached view " + key);
+  auto blob = blobs_.Open((*entry)->sha256);
+  if (!blob.ok()) return blob.error();
+  auto header = ReadViewLodHeader(ReaderOf(*blob), blob->size(), "cached view " + key);
+  if (!header.ok()) return header.error();
+  auto view = std::make_shared<const CachedView>(CachedView{(*entry)->sha256, std::move(*header)});
+  std::lock_guard<std::mutex> lock(loaded_mutex_);
+  loaded_[key] = view;
+  return view;
+}
+
+Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::DatasetFile& file, const std::string& what) {
+  const auto start = std::chrono::steady_clock::now();
+  auto path = blobs_.Path(file.sha256);
+  if (!path.ok()) return MakeError(path.error().code, what + ": " + path.error().message);
+  auto cloud = ReadCloud(*path, what);
+  if (!cloud.ok()) return cloud.error();
+  auto lod = BuildViewLod(*cloud, options_.lod);
+  if (!lod.ok()) return MakeError(lod.error().code, what + ": " + lod.error().message);
+  auto writer = blobs_.NewWriter();
+  if (!writer.ok()) return writer.error();
+  storage::BlobWriter& out = **writer;
+  if (auto st = WriteViewLodFile(*cloud, *lod, [&out](const void* data, size_t n) { return out.Write(data, n); });
+      !st.ok()) {
+    return st.error();
+  }
+  auto blob = out.Commit();
+  if (!blob.ok()) return blob.error();
+  storage::DerivedBlobRecord record;
+  record.key = Key(file.sha256);
+  record.sha256 = blob->sha256;
+  record.size = blob->size;
+  if (auto st = store_.PutDerivedBlob(record); !st.ok()) return st.error();
+  (void)store_.PruneDerivedBlobs(options_.cache_budget_bytes);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  spdlog::info("{}: view built ({} points, {} tiles, {} levels) in {:.2f} s", what, lod->order.size(),
+               lod->tiles.size(), lod->level_count, seconds);
+  return Load(record.key);
+}
+
+Result<std::shared_ptr<const CachedView>> ViewCache::Get(const storage::DatasetFile& file, const std::string& what,
+                                                         bool* built_now) {
+  *built_now = false;
+  const std::string key = Key(file.sha256);
+  if (auto view = Load(key); view.ok()) return view;
+  else if (view.error().code != ErrorCode::kNotFound) spdlog::warn("{}: cached view unusable, building again: {}", what, view.error().message);
+  std::lock_guard<std::mutex> build(build_mutex_);
+  // Another request may have built it while this one waited.
+  if (auto view = Load(key); view.ok()) return view;
+  *built_now = true;
+  return Build(file, what);
+}
+
+}  // namespace asbuilt::views

@@ -1,0 +1,59 @@
+// Views of dataset files, kept in the store's derived-data cache under
+// "view:v1:<file sha256>": the first request for a file reads the cloud,
+// builds its ViewLod and stores the view file as a blob; later requests (and
+// later server runs) read the header once and then only the tiles asked for.
+// One build runs at a time (a 20M-point cloud takes ~1 GiB while it builds);
+// a second request for the same file waits for the first and reuses it.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "server/storage/blob_store.h"
+#include "server/storage/metadata_store.h"
+#include "server/views/view_lod.h"
+#include "server/views/view_lod_file.h"
+
+namespace asbuilt::views {
+
+struct ViewCacheOptions {
+  ViewLodOptions lod;
+  uint64_t cache_budget_bytes = uint64_t{32} << 30;  // the derived-data cache, least recently used go first
+};
+
+struct CachedView {
+  std::string sha256;  // of the view file's blob
+  ViewLodHeader header;
+};
+
+class ViewCache {
+ public:
+  ViewCache(storage::MetadataStore& store, storage::BlobStore& blobs, ViewCacheOptions options = {})
+      : store_(store), blobs_(blobs), options_(options) {}
+
+  // The view of one dataset file; `built_now` tells whether this call built
+  // it. `what` names the dataset in errors. Read errors are the cloud
+  // reader's (file, byte offset); kDegenerate for a cloud without a finite point.
+  Result<std::shared_ptr<const CachedView>> Get(const storage::DatasetFile& file, const std::string& what,
+                                                bool* built_now);
+
+  // The view file of a view Get returned, for ReadViewTilePart.
+  Result<storage::BlobReader> Open(const CachedView& view) const { return blobs_.Open(view.sha256); }
+
+  static std::string Key(const std::string& file_sha256) { return "view:v1:" + file_sha256; }
+
+ private:
+  Result<std::shared_ptr<const CachedView>> Load(const std::string& key);
+  Result<std::shared_ptr<const CachedView>> Build(const storage::DatasetFile& file, const std::string& what);
+
+  storage::MetadataStore& store_;
+  storage::BlobStore& blobs_;
+  ViewCacheOptions options_;
+  std::mutex build_mutex_;  // held while a view is built: one at a time
+  std::mutex loaded_mutex_;
+  std::map<std::string, std::shared_ptr<const CachedView>> loaded_;  // by key; headers only (small)
+};
+
+}  // namespace asbuilt::views
