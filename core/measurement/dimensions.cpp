@@ -21,7 +21,8 @@ std::vector<PlaneFit> PlanesOf(const MeasurementTree& tree) {
 }
 
 void AddEdgeLengths(const MeasurementTree& tree, std::span<const PlaneFit> planes, std::vector<Dimension>& out) {
-  for (const EdgeNode& e : tree.edges()) {
+  for (size_t k = 0; k < tree.edges().size(); ++k) {
+    const EdgeNode& e = tree.edges()[k];
     auto length = [e](std::span<const PlaneFit> p) {
       return (EdgeEndPoint(p, e.line, e.end_corner, e.end) - EdgeEndPoint(p, e.line, e.start_corner, e.start)).norm();
     };
@@ -32,6 +33,7 @@ void AddEdgeLengths(const MeasurementTree& tree, std::span<const PlaneFit> plane
     d.uncertainty = PropagateSigma(planes, length);
     d.planes = {e.line.i, e.line.j};
     d.line = e.line;
+    d.edge = k;
     d.open = e.open();
     out.push_back(std::move(d));
   }
@@ -96,7 +98,9 @@ void AddOverall(const MeasurementTree& tree, std::span<const PlaneFit> planes, c
   axis.normalize();
   const Eigen::Vector3d across = up.cross(axis).normalized();
   const std::vector<EdgeNode> edges = tree.edges();
-  const std::optional<PlaneFit> ground = o.ground;
+  // A plain PlaneFit, not the optional: GCC 12 at -O3 warns maybe-uninitialized on the copy.
+  const PlaneFit ground_plane = o.ground.value_or(PlaneFit{});
+  const PlaneFit* ground = o.ground ? &ground_plane : nullptr;
   auto extent = [edges, ground](std::span<const PlaneFit> p, const Eigen::Vector3d& dir, bool above_ground) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& e : edges) {
@@ -112,7 +116,7 @@ void AddOverall(const MeasurementTree& tree, std::span<const PlaneFit> planes, c
     const char* name;
     Eigen::Vector3d dir;
     bool above_ground;
-  } overall[] = {{"overall length", axis, false}, {"overall width", across, false}, {"overall height", up, ground.has_value()}};
+  } overall[] = {{"overall length", axis, false}, {"overall width", across, false}, {"overall height", up, ground != nullptr}};
   for (const auto& [name, dir, above] : overall) {
     auto f = [extent, dir, above](std::span<const PlaneFit> p) { return extent(p, dir, above); };
     Dimension d;

@@ -33,6 +33,7 @@ struct Dimension {
   double uncertainty = 0.0;  // one standard deviation, same unit
   std::vector<int> planes;   // the planes it is measured between
   std::optional<LineId> line;  // edges and angles
+  std::optional<size_t> edge;  // edge lengths: index into tree.edges()
   bool open = false;           // an open edge's length is a lower bound
   bool opposite = false;       // face distances: outward normals opposed
   bool overall = false;        // the overall length/width/height

@@ -12,9 +12,24 @@ CornerId MakeCornerId(int a, int b, int c) {
   return {v[0], v[1], v[2]};
 }
 
-std::string ToString(const LineId& id) { return "{" + std::to_string(id.i) + "," + std::to_string(id.j) + "}"; }
+// Appended, not "{" + std::to_string(...): GCC 12 at -O3 warns -Wrestrict on that.
+std::string ToString(const LineId& id) {
+  std::string s = "{";
+  s += std::to_string(id.i);
+  s += ',';
+  s += std::to_string(id.j);
+  s += '}';
+  return s;
+}
 std::string ToString(const CornerId& id) {
-  return "{" + std::to_string(id.i) + "," + std::to_string(id.j) + "," + std::to_string(id.k) + "}";
+  std::string s = "{";
+  s += std::to_string(id.i);
+  s += ',';
+  s += std::to_string(id.j);
+  s += ',';
+  s += std::to_string(id.k);
+  s += '}';
+  return s;
 }
 
 int MeasurementTree::AddPlane(PlaneNode plane) {
