@@ -246,7 +246,8 @@ Eigen::AlignedBox3d SubjectBounds(const Scene& scene) {
   Eigen::AlignedBox3d box;
   box.setEmpty();
   for (const SceneObject& object : scene.objects()) {
-    if (object.truth.type == ObjectType::kGround || object.truth.type == ObjectType::kFloor) continue;
+    const ObjectType type = object.truth.type;
+    if (type == ObjectType::kGround || type == ObjectType::kFloor || type == ObjectType::kClutter) continue;
     if (object.truth.bounds.empty()) continue;
     box.extend(object.truth.bounds.min);
     box.extend(object.truth.bounds.max);

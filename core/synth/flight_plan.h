@@ -91,8 +91,9 @@ Result<std::vector<Eigen::Vector2d>> FootprintOnPlane(const PinholeCamera& camer
 // the first (0 when either is degenerate).
 double FootprintOverlap(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
 
-// The box of the scene's objects other than the ground/floor (local frame);
-// the whole scene's bounds when it has nothing else. Plans aim at it.
+// The box of the scene's objects other than the ground/floor and clutter
+// (local frame); the whole scene's bounds when it has nothing else. Plans
+// aim at it.
 Eigen::AlignedBox3d SubjectBounds(const Scene& scene);
 
 }  // namespace asbuilt::synth

@@ -9,6 +9,7 @@
 #include "core/synth/ground_plane.h"
 #include "core/synth/prism_object.h"
 #include "core/synth/sections.h"
+#include "core/synth/yard_clutter.h"
 
 namespace asbuilt::synth {
 
@@ -173,6 +174,7 @@ Result<Scene> YardBuilder::Build() {
   auto& stations = scene_.default_stations();
   stations = {Vector3d(kCellX, -3.0, 1.6), Vector3d(kCellX, y_max + 3.0, 1.6), Vector3d(-3.0, 0.5 * y_max, 1.6),
               Vector3d(2 * kCellX + 3.0, 0.5 * y_max, 1.6)};
+  if (auto placed = AddYardClutter(scene_, ground, o_.clutter, 0.8, rng_); !placed.ok()) return placed.error();
   scene_.Finalize();
   return std::move(scene_);
 }

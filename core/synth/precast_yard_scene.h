@@ -20,6 +20,7 @@ struct PrecastYardOptions {
   bool rebar = true;       // rebar stubs on the tops
   double rebar_spacing_m = 0.5;  // along the component, [0.1, 5]
   double max_yaw_deg = 12.0;     // random rotation about z, [0, 90]
+  int clutter = 0;               // crates, dunnage, drums, cones around the components (yard_clutter.h), [0, 1000]
 };
 
 Result<Scene> BuildPrecastYard(const PrecastYardOptions& options, uint64_t seed);

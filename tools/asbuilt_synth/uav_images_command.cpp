@@ -23,7 +23,7 @@ struct UavImagesArgs {
   int images = 24;             // orbit photos
   std::string out;
   uint64_t seed = 1;
-  int beams = 0, bent_caps = 1;
+  int beams = 0, bent_caps = 1, clutter = 8;
   int width = 1600, height = 1200;
   double focal_mm = 8.8, sensor_mm = 13.2, k1 = 0.0, k2 = 0.0;
   double pitch_deg = -45.0, distance_scale = 1.0;
@@ -104,6 +104,7 @@ Status Run(const UavImagesArgs& a) {
   PrecastYardOptions yard;  // origin (0, 0, 0): truth.json is in the ENU frame of the site
   yard.beams = a.beams;
   yard.bent_caps = a.bent_caps;
+  yard.clutter = a.clutter;
   auto scene = BuildPrecastYard(yard, a.seed);
   if (!scene.ok()) return scene.error();
   auto plan = PlanAroundSubject(*scene, *plan_options, options->camera);
@@ -138,6 +139,7 @@ int UavImagesMain(int argc, char** argv) {
   app.add_option("--seed", a.seed, "scene, texture and GPS noise seed")->capture_default_str();
   app.add_option("--beams", a.beams, "precast: trapezoid girders")->capture_default_str();
   app.add_option("--bent-caps", a.bent_caps, "precast: bent caps")->capture_default_str();
+  app.add_option("--clutter", a.clutter, "precast: crates, dunnage, drums and cones around the components")->capture_default_str();
   app.add_option("--width", a.width, "image width, px")->capture_default_str();
   app.add_option("--height", a.height, "image height, px")->capture_default_str();
   app.add_option("--focal-mm", a.focal_mm, "lens focal length")->capture_default_str();
