@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "core/fitting/pipe_ends.h"
 #include "core/geometry/duplicate_removal.h"
 #include "core/segmentation/surface_preparation.h"
 
@@ -130,10 +131,10 @@ ObjectFit FitObjectLikeFitPipes(const PreparedSite& site, std::span<const Eigen:
   out.snap = *snapped;
 
   start = Clock::now();
-  auto segments = TrimCylinder(site.cloud, out.fit.inliers, out.fit.cylinder);
+  auto ends = TrimPipeEnds(site.cloud, *site.tree, site.scale, out.fit.inliers, out.fit.cylinder, picks);
   out.trim_s = SecondsSince(start);
-  if (!segments.ok()) Fail("TrimCylinder", segments.error());
-  out.segments = std::move(*segments);
+  if (!ends.ok()) Fail("TrimPipeEnds", ends.error());
+  out.segments = std::move(ends->segments);
   if (out.segments.empty() && out.verdict.confident) out.verdict = FitVerdict::Flagged("no segment long enough");
   return out;
 }

@@ -9,6 +9,7 @@
 #include "core/catalog/catalog_reader.h"
 #include "core/fitting/multi_pick_pipe.h"
 #include "core/fitting/pick_fit.h"
+#include "core/fitting/pipe_ends.h"
 #include "server/handlers/automatic_pipes.h"
 #include "server/handlers/fit_pipes_outputs.h"
 #include "server/handlers/fitted_pipe.h"
@@ -97,9 +98,15 @@ class PipeFitter {
     auto snapped = SnapToCatalog(pipe.fit.cylinder.radius, snap_);
     if (!snapped.ok()) return MakeError(snapped.error().code, "object " + pipe.id + ": " + snapped.error().message);
     pipe.snap = *snapped;
-    auto segments = TrimCylinder(prepared_.cloud, pipe.fit.inliers, pipe.fit.cylinder, TrimFrom(params_));
-    if (!segments.ok()) return MakeError(segments.error().code, "object " + pipe.id + ": " + segments.error().message);
-    pipe.segments = std::move(*segments);
+    // Trimmed to the inliers, cut at flange joints (the growth bridges them
+    // like a shadow) and each end moved back to where an elbow or a reducer
+    // leaves the cylinder (core/fitting/pipe_ends.h).
+    std::vector<Eigen::Vector3d> local_picks;
+    for (const Eigen::Vector3d& p : pipe.picks) local_picks.push_back(p - prepared_.cloud.origin());
+    auto ends = TrimPipeEnds(prepared_.cloud, *prepared_.tree, prepared_.scale, pipe.fit.inliers, pipe.fit.cylinder,
+                             local_picks, TrimFrom(params_));
+    if (!ends.ok()) return MakeError(ends.error().code, "object " + pipe.id + ": " + ends.error().message);
+    pipe.segments = std::move(ends->segments);
     if (pipe.segments.empty() && pipe.verdict.confident) pipe.verdict = FitVerdict::Flagged("no segment long enough");
     return pipe;
   }
