@@ -88,7 +88,8 @@ class Shader {
     }
     if (normal.dot(ray.direction) > 0.0) normal = -normal;  // thin or open surfaces: light the side seen
     const Vector3d p = ray.At(s.t);
-    const Vector3d albedo = Albedo(look->look, look->base, p, normal, seed_);
+    const Vector3d textured = Albedo(look->look, look->base, p, normal, seed_);
+    const Vector3d albedo = (look->base + o_.texture_contrast * (textured - look->base)).cwiseMax(0.0).cwiseMin(1.0);
     s.color = albedo * (o_.ambient + o_.sun_intensity * SunLight(p, normal));
     return s;
   }
@@ -122,13 +123,7 @@ class Shader {
 Status Validate(const Scene& scene, const PinholeCamera& camera, const UavRenderOptions& o) {
   auto bad = [](const std::string& what) { return MakeError(ErrorCode::kInvalidArgument, "uav render: " + what); };
   if (!scene.finalized()) return MakeError(ErrorCode::kFailedPrecondition, "uav render: the scene is not finalised");
-  const int spp = o.samples_per_pixel;
-  if (spp != 1 && spp != 4 && spp != 9 && spp != 16) return bad("samples_per_pixel must be 1, 4, 9 or 16");
-  if (!o.sun_direction.allFinite() || o.sun_direction.norm() == 0.0 || !(o.sun_direction.z() > 0.0)) {
-    return bad("sun_direction must be finite and point above the horizon (z > 0)");
-  }
-  if (!std::isfinite(o.sun_intensity) || o.sun_intensity <= 0.0) return bad("sun_intensity must be positive");
-  if (!std::isfinite(o.ambient) || o.ambient < 0.0) return bad("ambient must be >= 0");
+  if (Status s = ValidateRenderOptions(o); !s.ok()) return s;
   const CameraIntrinsics& k = camera.intrinsics;
   if (k.width < 1 || k.height < 1 || k.width > 16384 || k.height > 16384) return bad("image size out of [1, 16384]");
   if (!(k.fx > 0.0) || !(k.fy > 0.0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) || !std::isfinite(k.cx) ||
@@ -140,6 +135,19 @@ Status Validate(const Scene& scene, const PinholeCamera& camera, const UavRender
 }
 
 }  // namespace
+
+Status ValidateRenderOptions(const UavRenderOptions& o) {
+  auto bad = [](const std::string& what) { return MakeError(ErrorCode::kInvalidArgument, "uav render: " + what); };
+  const int spp = o.samples_per_pixel;
+  if (spp != 1 && spp != 4 && spp != 9 && spp != 16) return bad("samples_per_pixel must be 1, 4, 9 or 16");
+  if (!o.sun_direction.allFinite() || o.sun_direction.norm() == 0.0 || !(o.sun_direction.z() > 0.0)) {
+    return bad("sun_direction must be finite and point above the horizon (z > 0)");
+  }
+  if (!std::isfinite(o.sun_intensity) || o.sun_intensity <= 0.0) return bad("sun_intensity must be positive");
+  if (!std::isfinite(o.ambient) || o.ambient < 0.0) return bad("ambient must be >= 0");
+  if (!(o.texture_contrast >= 0.0 && o.texture_contrast <= 2.0)) return bad("texture_contrast must be in [0, 2]");
+  return Status::Ok();
+}
 
 Result<RenderedImage> RenderUavImage(const Scene& scene, const PinholeCamera& camera, const UavRenderOptions& options,
                                      uint64_t seed, const Progress& progress) {

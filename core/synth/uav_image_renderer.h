@@ -30,6 +30,10 @@ struct UavRenderOptions {
   double sun_intensity = 0.7;  // > 0
   double ambient = 0.3;        // sky light on every surface, >= 0
   bool shadows = true;
+  // Scales the texture's departure from the material colour: 1 as designed
+  // (rich enough for SIFT), < 1 towards the weakly textured concrete real
+  // photos show, 0 flat colours (structure from motion should fail). [0, 2].
+  double texture_contrast = 1.0;
   bool infinite_ground = true;  // continue z = ground_z beyond the ground object
   bool depth_and_ids = false;   // also fill RenderedImage::depth and object_ids (pixel centres)
   int threads = 0;              // 0: all cores
@@ -44,6 +48,9 @@ struct RenderedImage {
   std::vector<float> depth;
   std::vector<int32_t> object_ids;
 };
+
+// kInvalidArgument naming the first bad option.
+Status ValidateRenderOptions(const UavRenderOptions& options);
 
 // kInvalidArgument for a bad option (named), a camera with no pixels, or a
 // non-finite pose; kFailedPrecondition for a scene not finalised;

@@ -98,37 +98,70 @@ TEST_F(UavImageRendererTest, KnownPointsLandOnTheirPixelsWithAndWithoutDistortio
   }
 }
 
-TEST_F(UavImageRendererTest, ImageIsNotBlankAndTheConcreteAndGroundAreTextured) {
-  auto image = RenderUavImage(*scene_, Camera(), Options(4), 1);
-  ASSERT_TRUE(image.ok());
-  const int w = image->width, h = image->height;
-  // Per class: luminance spread and mean absolute difference to the right-hand neighbour.
-  double sum[2] = {0, 0}, sum2[2] = {0, 0}, gradient[2] = {0, 0};
+struct ClassStats {
+  double mean[2] = {0, 0}, sigma[2] = {0, 0}, gradient[2] = {0, 0};
   int count[2] = {0, 0};
+};
+
+// Luminance statistics of the cap (0) and the ground (1), away from edges:
+// spread and mean absolute difference to the right-hand neighbour.
+ClassStats Stats(const RenderedImage& image, int32_t cap) {
+  ClassStats out;
+  const int w = image.width, h = image.height;
+  double sum[2] = {0, 0}, sum2[2] = {0, 0};
   for (int row = 0; row < h; ++row) {
     for (int col = 0; col + 1 < w; ++col) {
       const size_t pixel = static_cast<size_t>(row) * w + col;
-      const int32_t id = image->object_ids[pixel];
-      if (id != image->object_ids[pixel + 1]) continue;  // not across an edge
-      const int c = id == cap_ ? 0 : (id == 0 || id == kNoObject) ? 1 : -1;
+      const int32_t id = image.object_ids[pixel];
+      if (id != image.object_ids[pixel + 1]) continue;  // not across an edge
+      const int c = id == cap ? 0 : (id == 0 || id == kNoObject) ? 1 : -1;
       if (c < 0) continue;
-      const double l = Luminance(*image, pixel);
+      const double l = Luminance(image, pixel);
       sum[c] += l;
       sum2[c] += l * l;
-      gradient[c] += std::abs(Luminance(*image, pixel + 1) - l);
-      ++count[c];
+      out.gradient[c] += std::abs(Luminance(image, pixel + 1) - l);
+      ++out.count[c];
     }
   }
-  ASSERT_GT(count[0], 2000);  // the cap covers a good part of the image
-  ASSERT_GT(count[1], 10000);
   for (int c = 0; c < 2; ++c) {
-    const double mean = sum[c] / count[c];
-    const double sigma = std::sqrt(sum2[c] / count[c] - mean * mean);
-    EXPECT_GT(mean, 40.0) << c;   // neither black
-    EXPECT_LT(mean, 230.0) << c;  // nor burnt out
-    EXPECT_GT(sigma, 8.0) << c;   // texture, not a flat colour
-    EXPECT_GT(gradient[c] / count[c], 2.0) << c;  // detail at the pixel scale
+    if (out.count[c] == 0) continue;
+    out.mean[c] = sum[c] / out.count[c];
+    out.sigma[c] = std::sqrt(std::max(0.0, sum2[c] / out.count[c] - out.mean[c] * out.mean[c]));
+    out.gradient[c] /= out.count[c];
   }
+  return out;
+}
+
+TEST_F(UavImageRendererTest, ImageIsNotBlankAndTheConcreteAndGroundAreTextured) {
+  auto image = RenderUavImage(*scene_, Camera(), Options(4), 1);
+  ASSERT_TRUE(image.ok());
+  const ClassStats s = Stats(*image, cap_);
+  ASSERT_GT(s.count[0], 2000);  // the cap covers a good part of the image
+  ASSERT_GT(s.count[1], 10000);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_GT(s.mean[c], 40.0) << c;   // neither black
+    EXPECT_LT(s.mean[c], 230.0) << c;  // nor burnt out
+    EXPECT_GT(s.sigma[c], 8.0) << c;   // texture, not a flat colour
+    EXPECT_GT(s.gradient[c], 2.0) << c;  // detail at the pixel scale
+  }
+}
+
+TEST_F(UavImageRendererTest, TextureContrastScalesTheDetail) {
+  UavRenderOptions flat = Options(4), weak = Options(4);
+  flat.texture_contrast = 0.0;
+  flat.shadows = false;
+  weak.texture_contrast = 0.3;
+  auto a = RenderUavImage(*scene_, Camera(), flat, 1);
+  auto b = RenderUavImage(*scene_, Camera(), weak, 1);
+  auto c = RenderUavImage(*scene_, Camera(), Options(4), 1);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  const ClassStats sa = Stats(*a, cap_), sb = Stats(*b, cap_), sc = Stats(*c, cap_);
+  // Flat colour without shadows: the ground (one plane, one sun angle) is nearly uniform.
+  EXPECT_LT(sa.gradient[1], 0.6);
+  // The cap keeps the steps between its faces and the rebar shadows; its texture adds to them.
+  EXPECT_LT(sa.gradient[0], sb.gradient[0]);
+  EXPECT_LT(sb.gradient[0], sc.gradient[0]);
+  EXPECT_LT(sb.gradient[1], 0.6 * sc.gradient[1]);
 }
 
 TEST_F(UavImageRendererTest, DeterministicAndIndependentOfThreads) {

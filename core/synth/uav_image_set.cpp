@@ -216,6 +216,7 @@ Result<UavImageSet> RenderUavImageSet(const Scene& scene, const FlightPlan& plan
   if (!scene.finalized()) return MakeError(ErrorCode::kFailedPrecondition, "uav image set: the scene is not finalised");
   if (plan.poses.empty()) return Bad("the flight plan has no photos");
   if (Status s = ValidateOptions(o); !s.ok()) return s.error();
+  if (Status s = ValidateRenderOptions(o.render); !s.ok()) return s.error();
   auto intrinsics = IntrinsicsFor(o.camera);
   if (!intrinsics.ok()) return intrinsics.error();
   // Fails early on tags no photo could carry (non-ASCII make, bad time).

@@ -32,6 +32,7 @@ struct UavImagesArgs {
   double gps_h_sigma = -1.0, gps_v_sigma = -1.0;  // < 0: the preset's
   std::string site = "31.2304,121.4737,12";
   int spp = 4, quality = 92, threads = 0;
+  double texture_contrast = 1.0;
 };
 
 Result<GeodeticPosition> ParseSite(const std::string& text) {
@@ -54,6 +55,7 @@ Result<UavImageSetOptions> SetOptions(const UavImagesArgs& a) {
   o.camera.k2 = a.k2;
   o.render.samples_per_pixel = a.spp;
   o.render.threads = a.threads;
+  o.render.texture_contrast = a.texture_contrast;
   o.jpeg_quality = a.quality;
   if (a.gps == "rtk") {
     o.gps = GpsNoiseOptions::Rtk();
@@ -155,6 +157,7 @@ int UavImagesMain(int argc, char** argv) {
   app.add_option("--gps-v-sigma", a.gps_v_sigma, "vertical GPS sigma, m (overrides the preset)");
   app.add_option("--site", a.site, "lat,lon,height of the scene's local origin (WGS 84)")->capture_default_str();
   app.add_option("--spp", a.spp, "samples per pixel: 1, 4, 9, 16")->capture_default_str();
+  app.add_option("--texture-contrast", a.texture_contrast, "1 rich texture, < 1 weaker (real concrete), 0 flat")->capture_default_str();
   app.add_option("--quality", a.quality, "JPEG quality")->capture_default_str();
   app.add_option("--threads", a.threads, "0 = all cores")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
