@@ -61,6 +61,80 @@ double SmoothStep(double a, double b, double v) {
 // Independent seeds per texture layer, so the layers do not correlate.
 uint64_t Layer(uint64_t seed, uint64_t layer) { return Mix(seed + 0x632be59bd9b4e019ULL * (layer + 1)); }
 
+// Gradient, fractal and cell noise in D = 2 or 3 dimensions (one template,
+// so the ground's 2D noise is the solid noise restricted to a plane).
+template <int D>
+using VecD = Eigen::Matrix<double, D, 1>;
+
+template <int D>
+uint64_t HashLattice(const Eigen::Matrix<int64_t, D, 1>& cell, uint64_t seed) {
+  return HashCell(cell[0], cell[1], D == 3 ? cell[D - 1] : 0, seed);
+}
+
+template <int D>
+double GradientNoiseD(const VecD<D>& p, uint64_t seed) {
+  const VecD<D> floor = p.array().floor().matrix();
+  const Eigen::Matrix<int64_t, D, 1> base = floor.template cast<int64_t>();
+  const VecD<D> f = p - floor;
+  double corner[1 << D];
+  for (int c = 0; c < (1 << D); ++c) {
+    Eigen::Matrix<int64_t, D, 1> cell = base;
+    VecD<D> d = f;
+    for (int k = 0; k < D; ++k) {
+      const int bit = (c >> k) & 1;
+      cell[k] += bit;
+      d[k] -= bit;
+    }
+    corner[c] = Gradient(HashLattice<D>(cell, seed), d[0], d[1], D == 3 ? d[D - 1] : 0.0);
+  }
+  // Multilinear blend with the quintic fade, one axis at a time.
+  for (int k = 0, n = 1 << D; k < D; ++k, n >>= 1) {
+    const double t = Fade(f[k]);
+    for (int c = 0; c < n / 2; ++c) corner[c] = Lerp(corner[2 * c], corner[2 * c + 1], t);
+  }
+  return corner[0];
+}
+
+template <int D>
+double FractalNoiseD(const VecD<D>& p, int octaves, double gain, uint64_t seed) {
+  double sum = 0.0, norm = 0.0, amplitude = 1.0;
+  VecD<D> q = p;
+  const VecD<D> shift = Eigen::Vector3d(0.31, 0.57, 0.73).head<D>();
+  for (int o = 0; o < octaves; ++o) {
+    sum += amplitude * GradientNoiseD<D>(q, Mix(seed + static_cast<uint64_t>(o)));
+    norm += amplitude;
+    amplitude *= gain;
+    q = 2.0 * q + shift;  // x2, offset so the octaves' lattices do not align
+  }
+  // Gradient noise stays mostly within +-0.7; scale the sum to about +-1.
+  return norm > 0.0 ? 1.4 * sum / norm : 0.0;
+}
+
+template <int D>
+CellSample CellNoiseD(const VecD<D>& p, uint64_t seed) {
+  const VecD<D> floor = p.array().floor().matrix();
+  const Eigen::Matrix<int64_t, D, 1> base = floor.template cast<int64_t>();
+  double best = 1e9, second = 1e9;
+  uint64_t best_hash = 0;
+  constexpr int kNeighbours = D == 3 ? 27 : 9;
+  for (int n = 0; n < kNeighbours; ++n) {
+    Eigen::Matrix<int64_t, D, 1> cell = base;
+    for (int k = 0, m = n; k < D; ++k, m /= 3) cell[k] += m % 3 - 1;
+    const uint64_t h = HashLattice<D>(cell, seed);
+    VecD<D> feature = cell.template cast<double>();
+    for (int k = 0; k < D; ++k) feature[k] += Unit(h, 16 * k);
+    const double d2 = (feature - p).squaredNorm();
+    if (d2 < best) {
+      second = best;
+      best = d2;
+      best_hash = h;
+    } else if (d2 < second) {
+      second = d2;
+    }
+  }
+  return {std::sqrt(best), std::sqrt(second), Mix(best_hash)};
+}
+
 Vector3d Concrete(const Vector3d& base, const Vector3d& p, const Vector3d& normal, uint64_t seed) {
   // Mottling from 2 m down to 2 cm: the main source of matchable features.
   const double mottle = FractalNoise(p / 2.0, 7, 0.7, Layer(seed, 1));
@@ -87,22 +161,23 @@ Vector3d Concrete(const Vector3d& base, const Vector3d& p, const Vector3d& norma
   return (base.cwiseProduct(tint) * brightness).cwiseMax(0.0).cwiseMin(1.0);
 }
 
-Vector3d Gravel(const Vector3d& base, const Vector3d& p, uint64_t seed) {
+Vector3d Gravel(const Vector3d& base, const Vector3d& p3, uint64_t seed) {
+  const Eigen::Vector2d p = p3.head<2>();
   // Stones of 2-8 cm: one per 5 cm cell, own brightness and hue, a darker
   // matrix of fines between them.
-  const CellSample stone = CellNoise(Vector3d(p.x(), p.y(), 0.37 * p.z()) / 0.05, Layer(seed, 11));
+  const CellSample stone = CellNoise2(p / 0.05, Layer(seed, 11));
   const double edge = SmoothStep(0.02, 0.12, stone.second - stone.nearest);
   const double shade = 0.55 + 0.9 * Unit(stone.cell_hash, 0);
   const Vector3d hue(0.9 + 0.2 * Unit(stone.cell_hash, 16), 1.0, 0.9 + 0.2 * Unit(stone.cell_hash, 32));
   Vector3d color = base.cwiseProduct(hue) * Lerp(0.45, shade, edge);
   // Larger variation (tyre marks, wet and dry areas) from 4 m to 8 cm.
-  color *= 1.0 + 0.35 * FractalNoise(p / 4.0, 6, 0.6, Layer(seed, 12));
+  color *= 1.0 + 0.35 * FractalNoise2(p / 4.0, 6, 0.6, Layer(seed, 12));
   // Grass and weed patches.
-  const double grass = SmoothStep(0.15, 0.4, FractalNoise(p / 6.0, 4, 0.55, Layer(seed, 13)));
+  const double grass = SmoothStep(0.15, 0.4, FractalNoise2(p / 6.0, 4, 0.55, Layer(seed, 13)));
   if (grass > 0.0) {
     // Tufts of 4 cm with their own shade, in clumps of 30 cm.
-    const double tufts = 0.6 + 0.8 * Unit(CellNoise(p / 0.04, Layer(seed, 14)).cell_hash, 0);
-    const double clumps = 1.0 + 0.45 * FractalNoise(p / 0.3, 3, 0.6, Layer(seed, 15));
+    const double tufts = 0.6 + 0.8 * Unit(CellNoise2(p / 0.04, Layer(seed, 14)).cell_hash, 0);
+    const double clumps = 1.0 + 0.45 * FractalNoise2(p / 0.3, 3, 0.6, Layer(seed, 15));
     const Vector3d green = Vector3d(0.05, 0.13, 0.03) * (tufts * clumps);
     color = color * (1.0 - grass) + green * grass;
   }
@@ -128,58 +203,16 @@ SurfaceLook LookForMaterial(std::string_view name) {
   return SurfaceLook::kPaint;
 }
 
-double GradientNoise(const Vector3d& p, uint64_t seed) {
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy), iz = static_cast<int64_t>(fz);
-  const double x = p.x() - fx, y = p.y() - fy, z = p.z() - fz;
-  double corner[8];
-  for (int c = 0; c < 8; ++c) {
-    const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
-    corner[c] = Gradient(HashCell(ix + dx, iy + dy, iz + dz, seed), x - dx, y - dy, z - dz);
-  }
-  const double u = Fade(x), v = Fade(y), w = Fade(z);
-  const double x00 = Lerp(corner[0], corner[1], u), x10 = Lerp(corner[2], corner[3], u);
-  const double x01 = Lerp(corner[4], corner[5], u), x11 = Lerp(corner[6], corner[7], u);
-  return Lerp(Lerp(x00, x10, v), Lerp(x01, x11, v), w);
-}
-
+double GradientNoise(const Vector3d& p, uint64_t seed) { return GradientNoiseD<3>(p, seed); }
 double FractalNoise(const Vector3d& p, int octaves, double gain, uint64_t seed) {
-  double sum = 0.0, norm = 0.0, amplitude = 1.0;
-  Vector3d q = p;
-  for (int o = 0; o < octaves; ++o) {
-    sum += amplitude * GradientNoise(q, Mix(seed + static_cast<uint64_t>(o)));
-    norm += amplitude;
-    amplitude *= gain;
-    // x2 with a small rotation-free offset so octaves' lattices do not align.
-    q = 2.0 * q + Vector3d(0.31, 0.57, 0.73);
-  }
-  // Gradient noise stays mostly within +-0.7; scale the sum to about +-1.
-  return norm > 0.0 ? 1.4 * sum / norm : 0.0;
+  return FractalNoiseD<3>(p, octaves, gain, seed);
 }
-
-CellSample CellNoise(const Vector3d& p, uint64_t seed) {
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = static_cast<int64_t>(fx), iy = static_cast<int64_t>(fy), iz = static_cast<int64_t>(fz);
-  double best = 1e9, second = 1e9;
-  uint64_t best_hash = 0;
-  for (int dz = -1; dz <= 1; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const uint64_t h = HashCell(ix + dx, iy + dy, iz + dz, seed);
-        const Vector3d feature(fx + dx + Unit(h, 0), fy + dy + Unit(h, 16), fz + dz + Unit(h, 32));
-        const double d2 = (feature - p).squaredNorm();
-        if (d2 < best) {
-          second = best;
-          best = d2;
-          best_hash = h;
-        } else if (d2 < second) {
-          second = d2;
-        }
-      }
-    }
-  }
-  return {std::sqrt(best), std::sqrt(second), Mix(best_hash)};
+CellSample CellNoise(const Vector3d& p, uint64_t seed) { return CellNoiseD<3>(p, seed); }
+double GradientNoise2(const Eigen::Vector2d& p, uint64_t seed) { return GradientNoiseD<2>(p, seed); }
+double FractalNoise2(const Eigen::Vector2d& p, int octaves, double gain, uint64_t seed) {
+  return FractalNoiseD<2>(p, octaves, gain, seed);
 }
+CellSample CellNoise2(const Eigen::Vector2d& p, uint64_t seed) { return CellNoiseD<2>(p, seed); }
 
 Vector3d Albedo(SurfaceLook look, const Vector3d& base, const Vector3d& p, const Vector3d& normal, uint64_t seed) {
   switch (look) {

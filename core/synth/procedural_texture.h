@@ -9,7 +9,7 @@
 // Looks by material: concrete (light grey, multi-octave mottling from 2 cm
 // to 2 m, formwork-pour bands, stains, air-void pits and aggregate speckle),
 // gravel ground (stones of 2-8 cm in a darker matrix, with patches of
-// grass), rusty rebar, painted and plain surfaces (base colour with fine
+// grass; a function of x and y only: for horizontal ground), rusty rebar, painted and plain surfaces (base colour with fine
 // mottling).
 #pragma once
 
@@ -38,6 +38,12 @@ struct CellSample {
   uint64_t cell_hash = 0; // identifies the nearest feature point
 };
 CellSample CellNoise(const Eigen::Vector3d& p, uint64_t seed);
+
+// The same on the plane (for the ground, which is horizontal: half the
+// lattice corners, a third of the cells).
+double GradientNoise2(const Eigen::Vector2d& p, uint64_t seed);
+double FractalNoise2(const Eigen::Vector2d& p, int octaves, double gain, uint64_t seed);
+CellSample CellNoise2(const Eigen::Vector2d& p, uint64_t seed);
 
 // Linear-light albedo in [0, 1]^3 at local point p. `base` is the
 // material's colour (linear), `normal` the surface normal (bands of
