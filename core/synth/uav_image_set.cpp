@@ -139,6 +139,14 @@ void AddGps(std::vector<UavImageRecord>& records, const UavImageSetOptions& o, u
   }
 }
 
+// (-180, 180], the range DJI writes yaw in.
+double WrapDegrees(double degrees) {
+  double wrapped = std::fmod(degrees, 360.0);
+  if (wrapped <= -180.0) wrapped += 360.0;
+  if (wrapped > 180.0) wrapped -= 360.0;
+  return wrapped;
+}
+
 ExifTags TagsFor(const UavImageSetOptions& o, const std::string& date_time) {
   ExifTags tags;
   tags.make = o.camera.make;
@@ -167,7 +175,7 @@ Result<std::vector<std::vector<uint8_t>>> Metadata(const UavImageRecord& r, cons
     DjiXmp xmp;
     xmp.absolute_altitude_m = r.gps_position.height_m;
     xmp.relative_altitude_m = r.gps_local.z() - scene.ground_z();
-    xmp.gimbal_yaw_deg = xmp.flight_yaw_deg = r.yaw_deg;
+    xmp.gimbal_yaw_deg = xmp.flight_yaw_deg = WrapDegrees(r.yaw_deg);
     xmp.gimbal_pitch_deg = r.pitch_deg;
     xmp.gimbal_roll_deg = r.roll_deg;
     segments.push_back(BuildDjiXmpApp1(xmp));
