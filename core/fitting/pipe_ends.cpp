@@ -10,6 +10,10 @@
 #include <optional>
 #include <string>
 
+#include "core/catalog/fitting_dimensions.h"
+#include "core/fitting/axis_frame.h"
+#include "core/fitting/tee_branch.h"
+
 namespace asbuilt {
 
 const char* PipeEndKindName(PipeEndKind kind) {
@@ -17,54 +21,22 @@ const char* PipeEndKindName(PipeEndKind kind) {
     case PipeEndKind::kOpen: return "open";
     case PipeEndKind::kJoint: return "joint";
     case PipeEndKind::kDeparture: return "departure";
+    case PipeEndKind::kTee: return "tee";
   }
   return "open";
 }
 
 namespace {
 
+using fitting_detail::AxisFrame;
+using fitting_detail::NearAxis;
+
 constexpr int kSectors = 36;  // 10 deg each
 using SectorMask = uint64_t;
 
-// Axis frame: t along the axis, (x, y) across it.
-struct AxisFrame {
-  Cylinder c;
-  Eigen::Vector3d u, v;
-  explicit AxisFrame(const Cylinder& cyl) : c(cyl) {
-    c.direction.normalize();
-    u = c.direction.unitOrthogonal();
-    v = c.direction.cross(u);
-  }
-  Eigen::Vector3d Local(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d d = p - c.point;
-    return {d.dot(u), d.dot(v), d.dot(c.direction)};
-  }
-  static int Sector(double x, double y) {
-    const double a = std::atan2(y, x) + std::numbers::pi;
-    return std::clamp(static_cast<int>(a / (2.0 * std::numbers::pi) * kSectors), 0, kSectors - 1);
-  }
-};
-
-// Calls visit(index, local) once for each cloud point within `outer` of the
-// axis with t in [t0, t1], by ball queries stepped along the axis.
-template <typename Visit>
-void NearAxis(const PointCloud& cloud, const KdTree& tree, const AxisFrame& f, double t0, double t1, double outer,
-              Visit&& visit) {
-  const double step = std::clamp(outer, 0.02, 0.25);
-  const float ball = static_cast<float>(std::hypot(outer, 0.5 * step));
-  std::vector<uint32_t> idx;
-  std::vector<float> d2;
-  const long slabs = static_cast<long>(std::ceil((t1 - t0) / step));
-  for (long k = 0; k <= slabs; ++k) {
-    const double centre = t0 + static_cast<double>(k) * step;
-    tree.Radius(AxisPoint(f.c, centre).cast<float>(), ball, idx, d2);
-    for (const uint32_t i : idx) {
-      const Eigen::Vector3d q = f.Local(cloud.positions()[i].cast<double>());
-      const double dt = q.z() - centre;
-      if (dt < -0.5 * step || dt >= 0.5 * step || q.z() < t0 || q.z() > t1) continue;  // each point once
-      if (std::hypot(q.x(), q.y()) <= outer) visit(i, q);
-    }
-  }
+int SectorOf(double x, double y) {
+  const double a = std::atan2(y, x) + std::numbers::pi;
+  return std::clamp(static_cast<int>(a / (2.0 * std::numbers::pi) * kSectors), 0, kSectors - 1);
 }
 
 struct Extent {
@@ -88,7 +60,7 @@ std::vector<Extent> FindJointRings(const PointCloud& cloud, const KdTree& tree, 
     int counts[kSectors] = {};
     for (const uint32_t i : inliers) {
       const Eigen::Vector3d q = f.Local(cloud.positions()[i].cast<double>());
-      ++counts[AxisFrame::Sector(q.x(), q.y())];
+      ++counts[SectorOf(q.x(), q.y())];
       ++on_pipe[bin_of(q.z())];
     }
     for (int s = 0; s < kSectors; ++s)
@@ -110,7 +82,7 @@ std::vector<Extent> FindJointRings(const PointCloud& cloud, const KdTree& tree, 
     const double rho = std::hypot(q.x(), q.y());
     if (rho <= lo) return;
     const size_t b = bin_of(q.z());
-    mask[b] |= SectorMask{1} << AxisFrame::Sector(q.x(), q.y());
+    mask[b] |= SectorMask{1} << SectorOf(q.x(), q.y());
     ++count[b];
     if (rho > hi - 0.15 * (hi - lo)) ++near_edge[b];
     rmin[b] = std::min(rmin[b], rho);
@@ -289,7 +261,8 @@ std::optional<double> DepartureAt(const PointCloud& cloud, const KdTree& tree, c
     if (j > onset && dev_of[j] > med + 0.6 * window) break;
     use.push_back(j);
   }
-  const double bend_k = 1.0 / (2.0 * 1.5 * 2.0 * r);
+  const auto fitting = catalog::ButtWeldFittingFor(2.0 * r);
+  const double bend_k = 1.0 / (2.0 * (fitting ? fitting->lr_elbow_radius_m : 1.5 * 2.0 * r));
   auto fit = [&](bool taper) {
     double best_sse = std::numeric_limits<double>::infinity(), best_u0 = u_of[onset];
     for (double u0 = u_of[onset] - 12.0 * w; u0 <= u_of[onset]; u0 += 0.05 * w) {
@@ -353,42 +326,71 @@ Result<PipeEnds> TrimPipeEnds(const PointCloud& cloud, const KdTree& tree, const
   const AxisFrame f(cylinder);
   const Cylinder& c = f.c;
 
-  // 1. Pieces between joint rings; the ones holding a pick are kept.
+  // 1. Pieces between joint rings and tees; the ones holding a pick are kept.
   const Extent extent{trimmed->front().segment.start, trimmed->back().segment.end};
-  std::vector<Extent> rings;
-  if (options.cut_at_joints) rings = FindJointRings(cloud, tree, scale, f, inliers, extent, options);
+  struct Cut {
+    double t0, t1;  // the stretch removed (a ring: one point; a tee: its run)
+    PipeEndKind kind;
+  };
+  std::vector<Cut> cuts;
+  if (options.cut_at_joints) {
+    for (const Extent& ring : FindJointRings(cloud, tree, scale, f, inliers, extent, options)) {
+      cuts.push_back({0.5 * (ring.t0 + ring.t1), 0.5 * (ring.t0 + ring.t1), PipeEndKind::kJoint});
+      ++out.joints_cut;
+    }
+  }
+  if (options.cut_at_tees) {
+    const auto fitting = catalog::ButtWeldFittingFor(2.0 * c.radius);
+    for (const TeeBranch& branch : FindTeeBranches(cloud, tree, scale, c, extent.t0, extent.t1)) {
+      const double half = fitting ? fitting->tee_centre_to_end_m : 0.02 + 1.44 * c.radius;
+      cuts.push_back({branch.t - half, branch.t + half, PipeEndKind::kTee});
+      ++out.tees_cut;
+    }
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.t0 < b.t0; });
+  struct Piece {
+    Extent e;
+    PipeEndKind lower = PipeEndKind::kOpen, upper = PipeEndKind::kOpen;
+  };
+  std::vector<Piece> pieces;
+  Piece current{{-std::numeric_limits<double>::infinity(), 0.0}};
+  for (const Cut& cut : cuts) {
+    current.e.t1 = cut.t0;
+    current.upper = cut.kind;
+    if (current.e.t1 > current.e.t0) pieces.push_back(current);
+    current = Piece{{cut.t1, 0.0}, cut.kind};
+  }
+  current.e.t1 = std::numeric_limits<double>::infinity();
+  pieces.push_back(current);
   std::vector<double> pick_t;
   for (const auto& p : picks) pick_t.push_back(AxisParameter(c, p));
-  std::vector<Extent> pieces;
-  double from = -std::numeric_limits<double>::infinity();
-  for (const Extent& ring : rings) {
-    pieces.push_back({from, 0.5 * (ring.t0 + ring.t1)});
-    from = 0.5 * (ring.t0 + ring.t1);
+  // The piece each pick is in, or the nearest (a pick on a tee's run).
+  std::vector<bool> keep(pieces.size(), pick_t.empty());
+  for (double t : pick_t) {
+    size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      const double d = t < pieces[k].e.t0 ? pieces[k].e.t0 - t : (t > pieces[k].e.t1 ? t - pieces[k].e.t1 : 0.0);
+      if (d < best_d) best_d = d, best = k;
+    }
+    keep[best] = true;
   }
-  pieces.push_back({from, std::numeric_limits<double>::infinity()});
-  auto holds_pick = [&](const Extent& e) {
-    if (pick_t.empty()) return true;
-    for (double t : pick_t)
-      if (t >= e.t0 && t < e.t1) return true;
-    return false;
-  };
   for (size_t k = 0; k < pieces.size(); ++k) {
-    if (!holds_pick(pieces[k])) continue;
+    if (!keep[k]) continue;
     std::vector<uint32_t> own;
     for (const uint32_t i : inliers) {
       const double t = AxisParameter(c, cloud.positions()[i].cast<double>());
-      if (t >= pieces[k].t0 && t < pieces[k].t1) own.push_back(i);
+      if (t >= pieces[k].e.t0 && t < pieces[k].e.t1) own.push_back(i);
     }
     if (own.empty()) continue;
     auto segs = TrimCylinder(cloud, own, cylinder, trim);
     if (!segs.ok()) return segs.error();
     for (size_t s = 0; s < segs->size(); ++s) {
       out.segments.push_back(std::move((*segs)[s]));
-      out.end_kinds.push_back({s == 0 && k > 0 ? PipeEndKind::kJoint : PipeEndKind::kOpen,
-                               s + 1 == segs->size() && k + 1 < pieces.size() ? PipeEndKind::kJoint : PipeEndKind::kOpen});
+      out.end_kinds.push_back({s == 0 ? pieces[k].lower : PipeEndKind::kOpen,
+                               s + 1 == segs->size() ? pieces[k].upper : PipeEndKind::kOpen});
     }
   }
-  out.joints_cut = static_cast<int>(rings.size());
 
   // 2. Ends moved back to where the surface leaves the cylinder.
   if (!options.refine_departures) return out;
@@ -402,6 +404,7 @@ Result<PipeEnds> TrimPipeEnds(const PointCloud& cloud, const KdTree& tree, const
     }
     const double inner = std::min(0.5 * (seg.end - seg.start), std::max(4.0 * c.radius, 0.15));
     for (int side = 0; side < 2; ++side) {
+      if (out.end_kinds[s][side] == PipeEndKind::kTee) continue;  // the tee's run continues the surface
       const int sign = side == 0 ? -1 : 1;
       const double end_t = side == 0 ? seg.start : seg.end;
       auto u0 = DepartureAt(cloud, tree, scale, f, end_t, sign, inner);

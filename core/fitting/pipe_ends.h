@@ -1,4 +1,5 @@
 // Where a straight pipe ends (step 7 of issue 4, after TrimCylinder).
+// Checks 1 and 3 below come first, then 2.
 //
 // Growing along the axis bridges shadows up to 1.5 m, so it also runs on
 // through a flange joint into the next pipe of the line, and trimming to the
@@ -18,8 +19,11 @@
 //     grows with the square of the distance; a reducer or a weld-neck hub
 //     tapers: the radius grows linearly), the end moves back to the fitted
 //     start of that departure. An end is only ever moved inwards.
-// Tees are not cut: an equal tee's run continues the cylinder at the same
-// radius, and where it starts is not visible in the scan.
+//  3. Tees: an equal tee's run continues the cylinder at the same radius,
+//     so where it starts is not on the surface. Its branch is
+//     (core/fitting/tee_branch.h); the run, the branch axis +- the tee's
+//     centre-to-end C (ASME B16.9, core/catalog/fitting_dimensions.h), is
+//     cut out.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,12 +44,14 @@ enum class PipeEndKind {
   kOpen,       // the inliers end (a cut pipe, a shadow, the edge of the scan)
   kJoint,      // a ring of foreign points across the axis (a flange)
   kDeparture,  // the surface leaves the cylinder (an elbow, a reducer, a hub)
+  kTee,        // a tee's run: the branch's axis +- the tee's centre-to-end (ASME B16.9)
 };
 
-const char* PipeEndKindName(PipeEndKind kind);  // "open", "joint", "departure"
+const char* PipeEndKindName(PipeEndKind kind);  // "open", "joint", "departure", "tee"
 
 struct PipeEndOptions {
   bool cut_at_joints = true;
+  bool cut_at_tees = true;
   bool refine_departures = true;
   // A joint ring: its points must cover this fraction of the angular
   // sectors (10 deg each) in which the pipe itself is seen.
@@ -56,6 +62,7 @@ struct PipeEnds {
   std::vector<TrimmedSegment> segments;               // ascending along the axis
   std::vector<std::array<PipeEndKind, 2>> end_kinds;  // per segment: start, end
   int joints_cut = 0;                                 // rings that cut the grown extent
+  int tees_cut = 0;                                   // tee runs cut out of it
   int ends_moved = 0;                                 // ends moved back by a departure
 };
 

@@ -158,6 +158,28 @@ TEST(PipeEnds, AReducerEndMovesBackToWhereTheConeStarts) {
   EXPECT_LE(std::abs(EndError(*ends, fit.cylinder, cone_x)), 0.010);
 }
 
+TEST(PipeEnds, ATeeEndsThePipeAtItsRunNotAtTheNextPipe) {
+  double tee_x = 0.0;
+  ScannedLine line = Scan([&](synth::Scene& scene) {
+    auto r = Router(scene, "NPS 4");
+    ASSERT_TRUE(r.Straight(2.0).ok());
+    tee_x = r.position().x();
+    auto branch = r.Tee(Vector3d::UnitZ());  // a riser
+    ASSERT_TRUE(branch.ok());
+    ASSERT_TRUE(branch->Straight(0.8).ok());
+    ASSERT_TRUE(r.Straight(1.5).ok());
+  });
+  const Fitted fit = FitAll(line, 0.5 * Size("NPS 4").outside_diameter_m);
+  const Vector3d pick(1.0, -0.057, 3.0);
+  auto ends = TrimPipeEnds(line.cloud, *line.tree, line.scale, fit.inliers, fit.cylinder, std::span(&pick, 1));
+  ASSERT_TRUE(ends.ok()) << ends.error().ToString();
+  EXPECT_EQ(ends->tees_cut, 1);
+  ASSERT_EQ(ends->segments.size(), 1u);
+  EXPECT_EQ(ends->end_kinds[0][1], PipeEndKind::kTee);
+  // B16.9 C of NPS 4 is 105 mm, the generator's 102.3 mm.
+  EXPECT_LE(std::abs(EndError(*ends, fit.cylinder, tee_x)), 0.010) << EndError(*ends, fit.cylinder, tee_x);
+}
+
 TEST(PipeEnds, AnOpenEndStaysWhereTheInliersEnd) {
   ScannedLine line = Scan([&](synth::Scene& scene) {
     auto r = Router(scene, "NPS 4");
@@ -169,6 +191,7 @@ TEST(PipeEnds, AnOpenEndStaysWhereTheInliersEnd) {
   ASSERT_TRUE(ends.ok()) << ends.error().ToString();
   ASSERT_EQ(ends->segments.size(), 1u);
   EXPECT_EQ(ends->joints_cut, 0);
+  EXPECT_EQ(ends->tees_cut, 0);
   EXPECT_EQ(ends->ends_moved, 0);
   EXPECT_LE(std::abs(EndError(*ends, fit.cylinder, 3.0)), 0.010);
   const double start = AxisParameter(fit.cylinder, AxisPoint(ends->segments[0].segment.cylinder, ends->segments[0].segment.start)) -
@@ -191,6 +214,7 @@ TEST(PipeEnds, ABeamUnderThePipeDoesNotCutIt) {
   auto ends = TrimPipeEnds(line.cloud, *line.tree, line.scale, fit.inliers, fit.cylinder, std::span(&pick, 1));
   ASSERT_TRUE(ends.ok()) << ends.error().ToString();
   EXPECT_EQ(ends->joints_cut, 0);
+  EXPECT_EQ(ends->tees_cut, 0);
   ASSERT_FALSE(ends->segments.empty());
   EXPECT_LE(std::abs(EndError(*ends, fit.cylinder, 3.0)), 0.010);
 }

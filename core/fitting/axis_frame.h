@@ -1,0 +1,56 @@
+// Points around a fitted axis, for the checks that look beside a pipe's
+// surface (core/fitting/pipe_ends.cpp, tee_branch.cpp): a frame with t along
+// the axis and (x, y) across it, and a query of the cloud points near the
+// axis over a stretch of it, by ball queries stepped along the axis.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/cloud/point_cloud.h"
+#include "core/fitting/cylinder.h"
+#include "core/geometry/kdtree.h"
+
+namespace asbuilt::fitting_detail {
+
+// Axis frame: t along the axis, (x, y) across it.
+struct AxisFrame {
+  Cylinder c;
+  Eigen::Vector3d u, v;
+  explicit AxisFrame(const Cylinder& cyl) : c(cyl) {
+    c.direction.normalize();
+    u = c.direction.unitOrthogonal();
+    v = c.direction.cross(u);
+  }
+  Eigen::Vector3d Local(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d d = p - c.point;
+    return {d.dot(u), d.dot(v), d.dot(c.direction)};
+  }
+};
+
+// Calls visit(index, local) once for each cloud point within `outer` of the
+// axis with t in [t0, t1], by ball queries stepped along the axis.
+template <typename Visit>
+void NearAxis(const PointCloud& cloud, const KdTree& tree, const AxisFrame& f, double t0, double t1, double outer,
+              Visit&& visit) {
+  const double step = std::clamp(outer, 0.02, 0.25);
+  const float ball = static_cast<float>(std::hypot(outer, 0.5 * step));
+  std::vector<uint32_t> idx;
+  std::vector<float> d2;
+  const long slabs = static_cast<long>(std::ceil((t1 - t0) / step));
+  for (long k = 0; k <= slabs; ++k) {
+    const double centre = t0 + static_cast<double>(k) * step;
+    tree.Radius(AxisPoint(f.c, centre).cast<float>(), ball, idx, d2);
+    for (const uint32_t i : idx) {
+      const Eigen::Vector3d q = f.Local(cloud.positions()[i].cast<double>());
+      const double dt = q.z() - centre;
+      if (dt < -0.5 * step || dt >= 0.5 * step || q.z() < t0 || q.z() > t1) continue;  // each point once
+      if (std::hypot(q.x(), q.y()) <= outer) visit(i, q);
+    }
+  }
+}
+
+}  // namespace asbuilt::fitting_detail
