@@ -32,10 +32,14 @@ void FillIndex(const ViewLodHeader& h, v1::ViewIndex* out) {
   if (h.channels.intensity) out->add_channels("intensity");
   if (h.channels.label) out->add_channels("label");
   if (h.channels.object_id) out->add_channels("object_id");
+  SetVec(h.cube_min, out->mutable_cube_min());
+  out->set_cube_size(h.cube_size);
   for (const ViewTileRange& t : h.tiles) {
     v1::ViewTileInfo* tile = out->add_tiles();
     tile->set_level(t.level);
-    SetBounds(OctreeCellBounds(h.cube_min, h.cube_size, t), tile->mutable_bounds());
+    tile->set_x(t.x);
+    tile->set_y(t.y);
+    tile->set_z(t.z);
     tile->set_point_count(t.count);
     tile->set_parent(t.parent);
   }

@@ -118,6 +118,8 @@ TEST_F(ViewServiceTest, IndexIsBuiltOnceAndTilesHoldEveryPoint) {
   EXPECT_EQ(index.channels(0), "intensity");
   ASSERT_GT(index.tiles_size(), 1);
   EXPECT_EQ(index.tiles(0).parent(), -1);
+  EXPECT_DOUBLE_EQ(index.cube_min().x(), index.bounds().min().x());
+  EXPECT_GE(index.cube_size(), 3.98);
 
   v1::ViewIndex again;
   ASSERT_TRUE(Index(kCloudId, &again).ok());
@@ -131,14 +133,16 @@ TEST_F(ViewServiceTest, IndexIsBuiltOnceAndTilesHoldEveryPoint) {
   uint64_t points = 0;
   for (const v1::ViewTile& tile : tiles) {
     const v1::ViewTileInfo& info = index.tiles(static_cast<int>(tile.tile()));
+    const double cell = index.cube_size() / static_cast<double>(1u << info.level());
+    const double x0 = index.cube_min().x() + cell * info.x();
     ASSERT_EQ(tile.positions().size(), 12u * tile.point_count());
     ASSERT_EQ(tile.intensity().size(), 2u * tile.point_count());
     points += tile.point_count();
     for (uint32_t k = 0; k < tile.point_count(); ++k) {
       const auto* p = reinterpret_cast<const uint8_t*>(tile.positions().data()) + 12 * k;
       const double x = index.origin().x() + io::LoadLE<float>(p);
-      EXPECT_GE(x, info.bounds().min().x() - 1e-5);
-      EXPECT_LE(x, info.bounds().max().x() + 1e-5);
+      EXPECT_GE(x, x0 - 1e-5);
+      EXPECT_LE(x, x0 + cell + 1e-5);
       EXPECT_NEAR(index.origin().z() + io::LoadLE<float>(p + 8), 100.0, 1e-5);
     }
   }

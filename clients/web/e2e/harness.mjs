@@ -27,11 +27,13 @@ export async function startServer({ asbuiltd, dataDir, staticDir, stderr }) {
     stdio: ["ignore", "pipe", stderr ? "pipe" : "inherit"],
   });
   if (stderr) child.stderr.on("data", (d) => stderr.write(d));
+  let grpc = "";
   const url = await new Promise((resolve, reject) => {
     let out = "";
     const timer = setTimeout(() => reject(new Error(`asbuiltd did not start in 30 s; stdout: ${out}`)), 30_000);
     child.stdout.on("data", (d) => {
       out += d;
+      grpc = out.match(/^listening on (\S+)/m)?.[1] ?? grpc;
       const m = out.match(/http listening on (\S+)/);
       if (m) {
         clearTimeout(timer);
@@ -42,6 +44,7 @@ export async function startServer({ asbuiltd, dataDir, staticDir, stderr }) {
   });
   return {
     url,
+    grpc,
     stop: () =>
       new Promise((resolve) => {
         if (child.exitCode !== null) return resolve();

@@ -28,7 +28,9 @@ execFileSync(
     `--plugin=protoc-gen-ts=${plugin}`,
     `--ts_out=${out}`,
     // 64-bit integers as JS numbers: sizes and counts stay far below 2^53.
-    "--ts_opt=long_type_number,optimize_code_size,ts_nocheck",
+    // Speed-optimised code (not optimize_code_size): a 20M-point view's
+    // index of ~8500 tiles decodes several times faster.
+    "--ts_opt=long_type_number,ts_nocheck",
     `--proto_path=${protoRoot}`,
     "--proto_path=/usr/include",
     ...files,

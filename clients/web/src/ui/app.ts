@@ -37,6 +37,7 @@ export class App {
   private readonly serverBadge = h("span", { class: "server-badge" }, "connecting…");
   private readonly viewerTitle = h("div", { class: "viewer-title" }, "No dataset open");
   private tool: Tool = "orbit";
+  private readonly viewport: HTMLElement;
   private token: string;
 
   constructor(root: HTMLElement) {
@@ -44,6 +45,17 @@ export class App {
     this.client = this.makeClient();
     const viewport = h("div", { class: "viewport", "data-testid": "viewport" });
     this.viewer = new Viewer(viewport);
+    viewport.append(
+      h("div", { class: "viewport-empty" }, h("div", { class: "viewport-empty-card" },
+        h("div", { class: "big" }, "No point cloud open"),
+        h("div", {}, "Choose a cloud on the left, or drop a scan into the Datasets panel."),
+        h("div", { class: "steps" },
+          h("div", {}, "1. ", h("kbd", {}, "P"), " and click on a pipe (twice along it is better)"),
+          h("div", {}, "2. ", h("kbd", {}, "N"), " for the next pipe, then ", h("kbd", {}, "Enter"), " to fit"),
+          h("div", {}, "3. Watch the job, then download STEP or IFC"),
+          h("div", {}, h("kbd", {}, "?"), " all shortcuts")))),
+    );
+    this.viewport = viewport;
     this.view = new ViewController(this.client, this.viewer, this.picks);
     this.view.onStatus = (s) => this.showStatus(s);
     this.view.onError = (e) => this.error(e);
@@ -71,6 +83,10 @@ export class App {
   }
 
   async start(): Promise<void> {
+    // A dataset named in the URL (?dataset=ds_...) opens at once, beside the
+    // other start-up calls: its first points need nothing else.
+    const wanted = new URLSearchParams(location.search).get("dataset");
+    const opening = wanted ? this.open({ id: wanted, name: wanted }) : Promise.resolve();
     try {
       const version = await this.client.version();
       this.serverBadge.textContent = `asbuiltd ${version}`;
@@ -81,10 +97,9 @@ export class App {
       this.error(e as Error);
       return;
     }
-    await Promise.all([this.datasets.refresh(), this.jobs.refresh()]);
-    const wanted = new URLSearchParams(location.search).get("dataset");
+    await Promise.all([this.datasets.refresh(), this.jobs.refresh(), opening]);
     const d = wanted ? this.datasets.dataset(wanted) : undefined;
-    if (d) await this.open(d);
+    if (d) this.viewerTitle.textContent = d.name;
   }
 
   private layout(viewport: HTMLElement): HTMLElement {
@@ -144,8 +159,9 @@ export class App {
     this.viewer.requestRender();
   }
 
-  private async open(d: Dataset): Promise<void> {
+  private async open(d: Pick<Dataset, "id" | "name">): Promise<void> {
     this.datasets.select(d.id);
+    this.viewport.classList.add("has-cloud");
     this.viewerTitle.textContent = d.name;
     try {
       await this.view.open(d);

@@ -16,7 +16,7 @@ const KIND_LABEL: Record<number, string> = {
 };
 
 export interface DatasetsPanelHooks {
-  open(dataset: Dataset): void;
+  open(dataset: Pick<Dataset, "id" | "name">): void;
   notify(message: string, kind?: "error" | "info"): void;
   uploaded(dataset: Dataset): void;
 }

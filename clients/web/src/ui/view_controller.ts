@@ -58,7 +58,7 @@ export class ViewController {
     return this.loader?.index ? this.loader.origin : [0, 0, 0];
   }
 
-  async open(dataset: Dataset): Promise<void> {
+  async open(dataset: Pick<Dataset, "id" | "name">): Promise<void> {
     this.close();
     this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false };
     this.onStatus(this.status);

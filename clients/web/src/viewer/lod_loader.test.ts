@@ -3,20 +3,17 @@ import { ViewIndex, ViewTile, type ViewTileInfo } from "../gen/asbuilt/v1/views"
 import { AsbuiltClient } from "../api/client";
 import { fakeGateway } from "../api/grpc_web_fake";
 import { GetViewTilesRequest } from "../gen/asbuilt/v1/views";
-import { decodeTilePart, LodLoader, selectTiles, type CameraView, type TilePart } from "./lod_loader";
+import { decodeTilePart, LodLoader, selectTiles, tileBounds, type CameraView, type TilePart } from "./lod_loader";
 
 // A 16 m cube at a georeferenced origin: root tile, 2 children (x halves), a grandchild.
 function cell(level: number, x: number, parent: number, points: number): ViewTileInfo {
-  const size = 16 / 2 ** level;
-  return {
-    level, parent, pointCount: points,
-    bounds: { min: { x: 500000 + x * size, y: 4000000, z: 100 }, max: { x: 500000 + (x + 1) * size, y: 4000000 + size, z: 100 + size } },
-  };
+  return { level, x, y: 0, z: 0, parent, pointCount: points };
 }
 const index = ViewIndex.create({
   datasetId: "ds_1", origin: { x: 500000, y: 4000000, z: 100 }, pointCount: 1000 + 4000 + 4000 + 9000,
   rootCellSize: 16 / 128, levelCount: 3, channels: ["intensity", "label"],
   bounds: { min: { x: 500000, y: 4000000, z: 100 }, max: { x: 500016, y: 4000016, z: 116 } },
+  cubeMin: { x: 500000, y: 4000000, z: 100 }, cubeSize: 16,
   tiles: [cell(0, 0, -1, 1000), cell(1, 0, 0, 4000), cell(1, 1, 0, 4000), cell(2, 0, 1, 9000)],
 });
 
@@ -68,6 +65,13 @@ function tilePart(tile: number, first: number, count: number): ViewTile {
   }
   return ViewTile.create({ tile, firstPoint: first, pointCount: count, positions, intensity, labels });
 }
+
+describe("tileBounds", () => {
+  it("places a tile's octree cell in the local frame", () => {
+    expect(tileBounds(index, index.tiles[2], [500000, 4000000, 100])).toEqual({ min: [8, 0, 0], max: [16, 8, 8] });
+    expect(tileBounds(index, index.tiles[3], [500000, 4000000, 0])).toEqual({ min: [0, 0, 100], max: [4, 4, 104] });
+  });
+});
 
 describe("decodeTilePart", () => {
   it("reads little-endian channels from unaligned bytes", () => {

@@ -74,17 +74,17 @@ export interface TileChoice {
   points: number;
 }
 
-const localBounds = (t: ViewTileInfo, origin: Vec3): { min: Vec3; max: Vec3 } => {
-  const b = t.bounds!;
-  return {
-    min: [b.min!.x - origin[0], b.min!.y - origin[1], b.min!.z - origin[2]],
-    max: [b.max!.x - origin[0], b.max!.y - origin[1], b.max!.z - origin[2]],
-  };
-};
+// A tile's octree cell in the view's local frame (offsets from the origin).
+export function tileBounds(index: ViewIndex, t: ViewTileInfo, origin: Vec3): { min: Vec3; max: Vec3 } {
+  const c = index.cubeMin!;
+  const size = index.cubeSize / 2 ** t.level;
+  const min: Vec3 = [c.x - origin[0] + size * t.x, c.y - origin[1] + size * t.y, c.z - origin[2] + size * t.z];
+  return { min, max: [min[0] + size, min[1] + size, min[2] + size] };
+}
 
 // On-screen size (px) of a tile's point spacing seen from the camera.
 export function projectedSpacing(index: ViewIndex, tile: ViewTileInfo, camera: CameraView, origin: Vec3): number {
-  const { min, max } = localBounds(tile, origin);
+  const { min, max } = tileBounds(index, tile, origin);
   let d2 = 0;
   for (let a = 0; a < 3; a++) {
     const c = camera.position[a];
@@ -115,7 +115,7 @@ export function selectTiles(
       candidates.push({ tile: 0, score: Infinity });
       return;
     }
-    const { min, max } = localBounds(t, origin);
+    const { min, max } = tileBounds(index, t, origin);
     if (!camera.visible(min, max)) return;
     const score = projectedSpacing(index, index.tiles[t.parent], camera, origin);
     if (score >= minPixels) candidates.push({ tile: i, score });
@@ -156,6 +156,7 @@ export class LodLoader {
   private disposed = false;
   private readonly abort = new AbortController();
   private camera: CameraView | null = null;
+  private prefetchedRoot: Promise<ViewTile[]> | null = null;
   onError: (e: unknown) => void = () => {};
   onIdle: () => void = () => {};
 
@@ -174,9 +175,30 @@ export class LodLoader {
     return [o.x, o.y, o.z];
   }
 
+  // The index, with the root tile requested beside it: every view has a
+  // tile 0, so the first points need not wait for the index to arrive.
   async open(): Promise<ViewIndex> {
+    const root = this.collect([0]);
+    root.catch(() => undefined); // reported when fetch() consumes it
+    this.prefetchedRoot = root;
     this.index = await this.client.viewIndex(this.datasetId);
     return this.index;
+  }
+
+  private async collect(tiles: number[]): Promise<ViewTile[]> {
+    const parts: ViewTile[] = [];
+    for await (const part of this.client.viewTiles(this.datasetId, tiles, this.abort.signal)) parts.push(part);
+    return parts;
+  }
+
+  private async *parts(tiles: number[]): AsyncGenerator<ViewTile> {
+    const root = this.prefetchedRoot;
+    if (root && tiles.length === 1 && tiles[0] === 0) {
+      this.prefetchedRoot = null;
+      yield* await root;
+      return;
+    }
+    yield* this.client.viewTiles(this.datasetId, tiles, this.abort.signal);
   }
 
   // Loads what the camera now calls for; calls made while a batch is in
@@ -214,7 +236,7 @@ export class LodLoader {
     for (const t of tiles) this.pending.add(t);
     const received = new Map<number, number>();
     try {
-      for await (const part of this.client.viewTiles(this.datasetId, tiles, this.abort.signal)) {
+      for await (const part of this.parts(tiles)) {
         if (this.disposed) return;
         const decoded = decodeTilePart(part, this.index!.channels);
         this.sink.addTilePart(decoded);

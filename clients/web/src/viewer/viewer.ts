@@ -236,17 +236,19 @@ export class Viewer {
     const geometry = new THREE.CylinderGeometry(radius, radius, length, 40, 1, true);
     const mesh = new THREE.Mesh(
       geometry,
-      new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.55, side: THREE.DoubleSide, depthWrite: false }),
+      // Drawn over the points (no depth test): a result is never hidden by the scan it came from.
+      new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.62, side: THREE.DoubleSide, depthWrite: false, depthTest: false }),
     );
     mesh.position.copy(a).add(b).multiplyScalar(0.5);
     mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), b.clone().sub(a).normalize());
     const edges = new THREE.LineSegments(
       new THREE.EdgesGeometry(new THREE.CylinderGeometry(radius, radius, length, 40, 1, true), 30),
-      new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.9 }),
+      new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.85, depthTest: false }),
     );
     edges.position.copy(mesh.position);
     edges.quaternion.copy(mesh.quaternion);
     mesh.renderOrder = 5;
+    edges.renderOrder = 6;
     this.results.add(mesh, edges);
     this.requestRender();
   }
