@@ -73,7 +73,8 @@ json Entry(const PipeReportEntry& e, const Eigen::Vector3d& origin) {
     segments.push_back({{"start", global(s.segment.start)},
                         {"end", global(s.segment.end)},
                         {"length", s.segment.end - s.segment.start},
-                        {"inliers", s.inliers}});
+                        {"inliers", s.inliers},
+                        {"ends", {PipeEndKindName(s.ends[0]), PipeEndKindName(s.ends[1])}}});
   }
   const double start = e.segments.front().segment.start, end = e.segments.back().segment.end;
   out["start"] = global(start);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <span>
 #include <string>
@@ -15,12 +16,15 @@
 #include "core/fitting/catalog_snap.h"
 #include "core/fitting/cylinder.h"
 #include "core/fitting/fit_verdict.h"
+#include "core/fitting/pipe_ends.h"
 
 namespace asbuilt {
 
 struct PipeReportSegment {
   PipeSegment segment;  // local
   size_t inliers = 0;
+  // What each end meets (PipeEndKindName: "open", "joint", "departure", "tee").
+  std::array<PipeEndKind, 2> ends = {PipeEndKind::kOpen, PipeEndKind::kOpen};
 };
 
 struct PipeReportEntry {

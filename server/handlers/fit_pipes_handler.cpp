@@ -107,6 +107,7 @@ class PipeFitter {
                              local_picks, TrimFrom(params_));
     if (!ends.ok()) return MakeError(ends.error().code, "object " + pipe.id + ": " + ends.error().message);
     pipe.segments = std::move(ends->segments);
+    pipe.end_kinds = std::move(ends->end_kinds);
     if (pipe.segments.empty() && pipe.verdict.confident) pipe.verdict = FitVerdict::Flagged("no segment long enough");
     return pipe;
   }

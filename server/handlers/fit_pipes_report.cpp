@@ -17,7 +17,11 @@ PipeReportEntry EntryOf(const FittedPipe& pipe) {
   // A fit without a segment long enough has no extent to report.
   if (pipe.has_fit && !pipe.segments.empty()) {
     entry.cylinder = pipe.fit.cylinder;
-    for (const auto& s : pipe.segments) entry.segments.push_back(PipeReportSegment{s.segment, s.inliers.size()});
+    for (size_t k = 0; k < pipe.segments.size(); ++k) {
+      PipeReportSegment segment{pipe.segments[k].segment, pipe.segments[k].inliers.size()};
+      if (k < pipe.end_kinds.size()) segment.ends = pipe.end_kinds[k];
+      entry.segments.push_back(segment);
+    }
     entry.snap = pipe.snap;
     entry.rms_m = pipe.fit.rms_m;
     entry.max_deviation_m = pipe.fit.max_deviation_m;
