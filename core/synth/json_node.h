@@ -98,6 +98,8 @@ Result<T> ParseJsonDocument(std::string_view text, std::string_view source_name,
     std::string reason = e.what();
     if (const size_t colon = reason.find(": "); colon != std::string::npos) reason = reason.substr(colon + 2);
     return MakeError(ErrorCode::kInvalidData, source + ": byte " + std::to_string(e.byte) + ": " + reason);
+  } catch (const Json::exception& e) {  // out_of_range: a number beyond double ("1e99999")
+    return MakeError(ErrorCode::kInvalidData, source + ": " + e.what());
   }
   try {
     return read(Node(root, ""));

@@ -187,6 +187,13 @@ TEST(UavImageSet, CamerasJsonErrorsNameTheMember) {
   broken.replace(broken.find("\"site_origin\""), 13, "\"site_origim\"");
   EXPECT_NE(ParseUavCamerasJson(broken, "cams.json").error().message.find("site_origin: missing"), std::string::npos);
   EXPECT_EQ(ReadUavCamerasJson("/nonexistent/cameras.json").error().code, ErrorCode::kNotFound);
+  // A number beyond double's range is a typed error, not an uncaught
+  // exception (found by fuzz_uav_cameras_json; truth.json shares the reader).
+  auto overflow = ParseUavCamerasJson(R"({"schema": 1.3e62406})", "cams.json");
+  ASSERT_FALSE(overflow.ok());
+  EXPECT_EQ(overflow.error().code, ErrorCode::kInvalidData);
+  EXPECT_NE(overflow.error().message.find("overflow"), std::string::npos) << overflow.error().message;
+  EXPECT_EQ(ParseTruthJson("[1e99999]", "truth.json").error().code, ErrorCode::kInvalidData);
 }
 
 }  // namespace
