@@ -24,8 +24,8 @@ async function open(browser, url, datasetId, shot) {
     // performance.now() counts from navigation start; openedAt is when the viewer asked for the view.
     const fromNavigation = s.openedAt + s.firstPointsMs;
     if (shot) {
-      await page.waitForTimeout(4000);
-      await page.screenshot({ path: shot });
+      await page.waitForTimeout(3000);
+      await page.screenshot({ path: shot, timeout: 120_000 });
     }
     return { fromNavigation, fromOpen: s.firstPointsMs, index: s.indexMs, builtNow: s.builtNow, wall, tiles: s.tiles, total: s.totalPoints };
   } finally {

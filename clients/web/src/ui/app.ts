@@ -224,9 +224,11 @@ export class App {
   }
 
   private async showResults(job: Job, frame = false): Promise<void> {
-    if (job.type !== JobType.FIT_PIPES || inputDataset(job) !== this.currentDataset()) return;
+    if (inputDataset(job) !== this.currentDataset()) return;
     try {
-      await this.view.showFitResults(job);
+      if (job.type === JobType.FIT_PIPES) await this.view.showFitResults(job);
+      else if (job.type === JobType.MEASURE) await this.view.showMeasureResults(job);
+      else return;
       if (frame) this.view.frameResults();
       this.renderResults();
     } catch (e) {
@@ -239,6 +241,12 @@ export class App {
     const r = this.view.results;
     if (!r) {
       this.resultsBox.append(h("div", { class: "empty" }, "Fitted pipes appear here and on the points when a job finishes."));
+      return;
+    }
+    if (r.dimensions.length || r.edges) {
+      const dims = h("table", { class: "result-table" }, h("tr", {}, h("th", {}, "Dimension"), h("th", {}, "Measured")));
+      for (const d of r.dimensions) dims.append(h("tr", { "data-testid": "dimension-row" }, h("td", {}, d.name), h("td", { class: "mono" }, d.text)));
+      this.resultsBox.append(dims, h("div", { class: "row-dim" }, `${r.edges} edges drawn`), h("div", { class: "id" }, `from ${r.jobId}`));
       return;
     }
     const table = h("table", { class: "result-table" }, h("tr", {}, h("th", {}, "Object"), h("th", {}, "Size"), h("th", {}, "OD fit")));
@@ -260,7 +268,7 @@ export class App {
     const o = this.view.origin;
     this.statusBar.append(
       h("span", {}, h("b", {}, fmt.count(s.loadedPoints)), ` of ${fmt.count(s.totalPoints)} points`),
-      h("span", {}, `${s.loadedTiles} / ${s.tiles} tiles`),
+      h("span", {}, `${s.loadedTiles} / ${s.tiles} tiles${s.budgetCapped ? " · capped: slow renderer" : ""}`),
       h("span", {}, s.firstPointsMs !== null ? `first points ${(s.firstPointsMs / 1000).toFixed(2)} s${s.builtNow ? " (view built)" : ""}` : "loading view…"),
       h("span", { class: "mono" }, `origin ${o.map((v) => v.toFixed(3)).join(", ")}`),
     );

@@ -26,6 +26,7 @@ export class DatasetsPanel {
   private readonly list: HTMLElement;
   private readonly uploads: HTMLElement;
   private readonly fileInput: HTMLInputElement;
+  private readonly kindSelect: HTMLSelectElement;
   private datasets: Dataset[] = [];
   selectedId: string | null = null;
 
@@ -51,6 +52,12 @@ export class DatasetsPanel {
       e.preventDefault();
       for (const f of Array.from((e as DragEvent).dataTransfer?.files ?? [])) void this.upload(f);
     });
+    this.kindSelect = h("select", { class: "select small", title: "Dataset kind of dropped files", "data-testid": "upload-kind" });
+    for (const [value, label] of [["auto", "Kind from extension"], [String(DatasetKind.POINT_CLOUD), "Point cloud"], [String(DatasetKind.IMAGE_SET), "Image set (tar/zip)"], [String(DatasetKind.DESIGN_MODEL), "Design model (IFC, dimensions JSON)"], [String(DatasetKind.PIPE_CATALOG), "Pipe catalog (CSV/JSON)"]]) {
+      this.kindSelect.append(h("option", { value }, label));
+    }
+    drop.append(h("div", { class: "dropzone-kind" }, this.kindSelect));
+    this.kindSelect.addEventListener("click", (e) => e.stopPropagation());
     this.uploads = h("div", { class: "uploads" });
     this.list = h("div", { class: "list", "data-testid": "dataset-list" });
     this.element = h(
@@ -86,9 +93,10 @@ export class DatasetsPanel {
   }
 
   async upload(file: File): Promise<void> {
-    const kind = kindFromName(file.name);
+    const chosen = this.kindSelect.value;
+    const kind = chosen === "auto" ? kindFromName(file.name) : (Number(chosen) as DatasetKind);
     if (kind === DatasetKind.UNSPECIFIED) {
-      this.hooks.notify(`${file.name}: unknown file type (expected .ply .las .pcd .xyz .tar .zip .ifc .csv .json)`, "error");
+      this.hooks.notify(`${file.name}: unknown file type (expected .ply .las .pcd .xyz .tar .zip .ifc .csv .json); choose the kind above`, "error");
       return;
     }
     const bar = h("div", { class: "bar-fill" });

@@ -8,6 +8,7 @@ import { PointLayer } from "../viewer/point_layer";
 import type { Viewer } from "../viewer/viewer";
 import type { PickGroups } from "../picks/pick_groups";
 import { isRefused, parseFitReport, sizeLabel, type PipeResult } from "../results/fit_report";
+import { dimensionText, parseMeasureReport } from "../results/measure_report";
 import { escapeHtml } from "./dom";
 import { objectColor } from "./picks_panel";
 
@@ -22,11 +23,17 @@ export interface ViewStatus {
   firstPointsMs: number | null;  // from open() to the first frame with points
   indexMs: number | null;
   builtNow: boolean;
+  budgetCapped: boolean;  // the renderer was too slow for more points
 }
+
+const SLOW_FRAME_MS = 400;
+const MIN_CAPPED_POINTS = 250_000;
 
 export interface DrawnResult {
   jobId: string;
   pipes: { id: string; size: string | null; radius: number | null; verdict: string }[];
+  dimensions: { name: string; text: string }[];
+  edges: number;
 }
 
 export class ViewController {
@@ -39,6 +46,7 @@ export class ViewController {
   onError: (e: Error) => void = () => {};
   private firstPending = false;
   private shownPipes: PipeResult[] = [];
+  private measuredPoints: Vec3[] = [];
 
   constructor(
     private client: AsbuiltClient,
@@ -60,7 +68,7 @@ export class ViewController {
 
   async open(dataset: Pick<Dataset, "id" | "name">): Promise<void> {
     this.close();
-    this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false };
+    this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false, budgetCapped: false };
     this.onStatus(this.status);
     const loader = new LodLoader(this.client, dataset.id, { addTilePart: (p) => this.addPart(p) });
     this.loader = loader;
@@ -89,6 +97,7 @@ export class ViewController {
     this.status = null;
     this.results = null;
     this.shownPipes = [];
+    this.measuredPoints = [];
     this.viewer.clearResults();
     this.picks.clear();
   }
@@ -109,6 +118,14 @@ export class ViewController {
   }
 
   private rendered(): void {
+    // Frames held back over 400 ms: stop adding points (the budget becomes
+    // what is loaded), so orbiting stays usable on a slow renderer.
+    const loader = this.loader;
+    if (loader && this.viewer.frameDelayMs > SLOW_FRAME_MS && loader.loadedPoints >= MIN_CAPPED_POINTS && loader.budgetPoints > loader.loadedPoints) {
+      loader.capBudget(loader.loadedPoints);
+      if (this.status) this.status.budgetCapped = true;
+      this.publish();
+    }
     if (this.firstPending && this.status && this.status.firstPointsMs === null) {
       this.firstPending = false;
       this.status.firstPointsMs = performance.now() - this.status.openedAt;
@@ -156,17 +173,45 @@ export class ViewController {
     const bytes = await this.client.downloadArtifact(job.id, "report.json");
     const pipes = parseFitReport(new TextDecoder().decode(bytes));
     this.viewer.clearResults();
+    this.measuredPoints = [];
     for (const p of pipes) this.drawPipe(p);
     this.shownPipes = pipes;
     this.results = {
       jobId: job.id,
       pipes: pipes.map((p) => ({ id: p.id, size: p.nominal?.size ?? null, radius: p.radius, verdict: p.verdict })),
+      dimensions: [],
+      edges: 0,
+    };
+  }
+
+  // Draws a finished measure job's wireframe: each edge with its length
+  // (dashed and marked "≥" when an end is not a corner).
+  async showMeasureResults(job: Job): Promise<void> {
+    if (!job.artifacts.some((a) => a.name === "report.json")) return;
+    const bytes = await this.client.downloadArtifact(job.id, "report.json");
+    const m = parseMeasureReport(new TextDecoder().decode(bytes));
+    this.viewer.clearResults();
+    this.shownPipes = [];
+    const points: Vec3[] = [];
+    for (const e of m.edges) {
+      const a = this.toLocal(e.start), b = this.toLocal(e.end);
+      this.viewer.addEdge(a, b, 0x74c0fc, e.open);
+      points.push(a, b);
+      const mid: Vec3 = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2];
+      this.viewer.addLabel(mid, `${e.open ? "≥ " : ""}${escapeHtml(dimensionText(e.length, "m", e.uncertainty))}`, "result-label dimension");
+    }
+    this.measuredPoints = points;
+    this.results = {
+      jobId: job.id,
+      pipes: [],
+      dimensions: m.dimensions.map((d) => ({ name: d.name, text: dimensionText(d.value, d.unit, d.uncertainty) })),
+      edges: m.edges.length,
     };
   }
 
   // Frames the fitted cylinders (and refused picks) of the shown results.
   frameResults(): void {
-    const points: Vec3[] = [];
+    const points: Vec3[] = [...this.measuredPoints];
     for (const p of this.shownPipes) {
       for (const s of p.segments) points.push(this.toLocal(s.start), this.toLocal(s.end));
       for (const q of p.picks) points.push(this.toLocal(q));

@@ -121,6 +121,17 @@ describe("LodLoader", () => {
     expect(parts[0].tile).toBe(0);
   });
 
+  it("stops refining once the budget is capped (a renderer that cannot keep up)", async () => {
+    const gw = server();
+    const loader = new LodLoader(new AsbuiltClient({ baseUrl: "http://h", fetch: gw.fetch }), "ds_1", { addTilePart: () => {} });
+    await loader.open();
+    loader.capBudget(1000);
+    loader.capBudget(1e9); // never raised again
+    await loader.update(everywhere([2, -3, 8]));
+    expect([...loader.loaded]).toEqual([0]);
+    expect(loader.budgetPoints).toBe(1000);
+  });
+
   it("reports a tile the server sent short", async () => {
     const gw = server({ short: true });
     const loader = new LodLoader(new AsbuiltClient({ baseUrl: "http://h", fetch: gw.fetch }), "ds_1", { addTilePart: () => {} });

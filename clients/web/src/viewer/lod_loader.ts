@@ -165,7 +165,18 @@ export class LodLoader {
     readonly datasetId: string,
     private readonly sink: LodSink,
     private readonly options: LodLoaderOptions = DEFAULT_LOD_OPTIONS,
-  ) {}
+  ) {
+    this.budget = options.budget;
+  }
+  private budget: number;
+
+  // Lowers the point budget (never raises it): the renderer cannot keep up.
+  capBudget(points: number): void {
+    this.budget = Math.min(this.budget, points);
+  }
+  get budgetPoints(): number {
+    return this.budget;
+  }
 
   get loadedPoints(): number {
     return this.loadedPoints_;
@@ -215,7 +226,7 @@ export class LodLoader {
         this.again = false;
         while (!this.disposed && this.index) {
           const choice = selectTiles(this.index, this.loaded, this.pending, this.camera!, {
-            budget: this.options.budget,
+            budget: this.budget,
             loadedPoints: this.loadedPoints_,
             maxTiles: this.options.batchTiles,
             maxPoints: this.options.batchPoints,

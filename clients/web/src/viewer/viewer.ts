@@ -111,11 +111,18 @@ export class Viewer {
   requestRender(): void {
     if (this.renderQueued) return;
     this.renderQueued = true;
+    const asked = performance.now();
     requestAnimationFrame(() => {
       this.renderQueued = false;
+      // The browser holds animation frames back while the GPU (or a CPU
+      // rasteriser) is still drawing earlier ones: this delay tells how
+      // heavy the frames are.
+      this.frameDelayMs = performance.now() - asked;
       this.renderNow();
     });
   }
+
+  frameDelayMs = 0;
 
   renderNow(): void {
     this.renderer.render(this.scene, this.camera);
@@ -225,6 +232,19 @@ export class Viewer {
   clearResults(): void {
     disposeChildren(this.results);
     this.clearLabels("result-label");
+    this.requestRender();
+  }
+
+  // A measured edge over the points; dashed when its length is a lower bound.
+  addEdge(start: Vec3, end: Vec3, color: number, dashed: boolean): void {
+    const geometry = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...start), new THREE.Vector3(...end)]);
+    const material = dashed
+      ? new THREE.LineDashedMaterial({ color, dashSize: 0.05, gapSize: 0.04, depthTest: false })
+      : new THREE.LineBasicMaterial({ color, depthTest: false });
+    const line = new THREE.Line(geometry, material);
+    if (dashed) line.computeLineDistances();
+    line.renderOrder = 7;
+    this.results.add(line);
     this.requestRender();
   }
 
