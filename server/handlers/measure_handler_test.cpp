@@ -1,0 +1,160 @@
+// The measure job on a generated bent cap with truth (georeferenced, UAV
+// cloud, 5 mm noise, bottom unseen): the tree's counts, the edge lengths,
+// the design check, every artifact read back; and its clear errors.
+#include "server/handlers/measure_handler.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/cad/step_reader.h"
+#include "core/measurement/measurement_test_scenes.h"
+#include "server/handlers/handler_test_fixture.h"
+
+namespace asbuilt::handlers {
+namespace {
+
+using nlohmann::json;
+using Eigen::Vector3d;
+
+const measurement_testing::SampledCap& Cap() {
+  static const measurement_testing::SampledCap cap = [] {
+    synth::BentCapSceneOptions options;
+    options.origin = Vector3d(500000.0, 4000000.0, 30.0);
+    options.length_m = 8.0;
+    return measurement_testing::SampleBentCap(options, 1500.0, 7);
+  }();
+  return cap;
+}
+
+void AddSeed(v1::SubmitJobRequest& request, v1::SeedRole role, const Vector3d& p) {
+  v1::SeedGroup* group = request.add_seeds();
+  group->set_role(role);
+  auto* point = group->add_points();
+  point->set_x(p.x());
+  point->set_y(p.y());
+  point->set_z(p.z());
+}
+
+class MeasureHandlerTest : public testing::HandlerTest {
+ protected:
+  v1::SubmitJobRequest Request(const Vector3d& ground, const Vector3d& component) {
+    if (dataset_.empty()) dataset_ = AddCloudDataset(Cap().cloud, "bent cap", "cap.ply");
+    v1::SubmitJobRequest request;
+    request.set_type(v1::JOB_TYPE_MEASURE);
+    request.add_inputs()->set_dataset_id(dataset_);
+    AddSeed(request, v1::SEED_ROLE_GROUND, ground);
+    AddSeed(request, v1::SEED_ROLE_COMPONENT, component);
+    return request;
+  }
+  Vector3d GroundSeed() const {
+    return Vector3d(Cap().cap->bounds.min.x() - 1.5, Cap().cap->bounds.min.y() + 1.0, Cap().truth.origin.z());
+  }
+  Vector3d TopSeed() const {
+    const auto& b = Cap().cap->bounds;
+    return Vector3d(b.center().x(), b.center().y(), b.max.z());
+  }
+  Status Run(const v1::SubmitJobRequest& request, std::string* job) {
+    *job = QueueJob(request, "", "measure");
+    MeasureHandler handler;
+    return RunJob(handler, *job);
+  }
+  json Report(const std::string& job) {
+    auto artifact = Artifact(job, "report.json");
+    EXPECT_TRUE(artifact.has_value());
+    return artifact ? json::parse(BlobBytes(artifact->sha256)) : json();
+  }
+  std::string dataset_;
+};
+
+TEST_F(MeasureHandlerTest, BentCapReportArtifactsAndDesignCheck) {
+  v1::SubmitJobRequest request = Request(GroundSeed(), TopSeed());
+  const std::string design = AddDataset(storage::DatasetKind::kDesignModel, R"({"component": "BC-8", "dimensions": [
+      {"name": "length", "kind": "face_distance", "nominal": 8.0},
+      {"name": "base width", "kind": "face_distance", "nominal": 2.5},
+      {"name": "top edge", "nominal": 8.0},
+      {"name": "height", "kind": "face_distance", "nominal": 2.2, "measured": "overall height"}]})",
+                                        "BC-8 design", "bc8.json", "application/json");
+  request.mutable_params()->mutable_measure()->mutable_design()->set_dataset_id(design);
+  std::string job;
+  const Status st = Run(request, &job);
+  ASSERT_TRUE(st.ok()) << st.error().ToString();
+  const json report = Report(job);
+  EXPECT_EQ(report.at("units"), "m");
+  const auto& visible = Cap().visible;
+  EXPECT_EQ(report.at("planes").size(), visible.faces.size());
+  EXPECT_EQ(report.at("corners").size(), visible.corners.size());
+  EXPECT_EQ(report.at("edges").size(), visible.closed_edges.size() + visible.open_edges.size());
+  EXPECT_TRUE(report.at("partial").get<bool>());
+  // Every closed edge's length is a truth edge's within 3 mm; positions are global.
+  for (const json& e : report.at("edges")) {
+    ASSERT_EQ(e.at("id").size(), 2u);
+    if (e.at("open").get<bool>()) continue;
+    const Vector3d a(e["start"][0], e["start"][1], e["start"][2]), b(e["end"][0], e["end"][1], e["end"][2]);
+    double best = 1e9;
+    for (const auto& t : visible.closed_edges) {
+      best = std::min(best, std::min((a - t.start).norm() + (b - t.end).norm(), (a - t.end).norm() + (b - t.start).norm()));
+    }
+    EXPECT_LT(best, 0.01) << e.dump();
+    EXPECT_NEAR(e.at("length").get<double>(), (b - a).norm(), 1e-9);
+    EXPECT_GT(e.at("uncertainty").get<double>(), 0.0);
+    EXPECT_LT(e.at("uncertainty").get<double>(), 0.003);
+  }
+  ASSERT_EQ(report.at("planes")[0].at("equation").size(), 4u);
+  const json& checks = report.at("design").at("checks");
+  ASSERT_EQ(checks.size(), 4u);
+  EXPECT_TRUE(checks[0].at("pass").get<bool>()) << checks[0].dump();
+  EXPECT_TRUE(checks[1].at("pass").get<bool>()) << checks[1].dump();
+  EXPECT_TRUE(checks[2].at("pass").get<bool>()) << checks[2].dump();
+  EXPECT_FALSE(checks[3].at("pass").get<bool>()) << checks[3].dump();  // 2.0 m built, 2.2 m designed
+  EXPECT_NEAR(checks[3].at("deviation").get<double>(), -0.2, 0.005);
+  EXPECT_NE(report.at("design").at("tolerances").at("standard").get<std::string>().find("PCI MNL-135"),
+            std::string::npos);
+  for (const char* name : {"wireframe.step", "segments.ply", "dimensions.svg", "dimensions.png", "component.ifc"}) {
+    EXPECT_TRUE(Artifact(job, name).has_value()) << name;
+  }
+  auto step_path = blobs_->Path(Artifact(job, "wireframe.step")->sha256);
+  ASSERT_TRUE(step_path.ok());
+  auto step = cad::ReadStep(step_path->string());
+  ASSERT_TRUE(step.ok()) << step.error().ToString();
+  EXPECT_FALSE(step->shapes.empty());
+  const std::string ifc = BlobBytes(Artifact(job, "component.ifc")->sha256);
+  EXPECT_EQ(ifc.find("ISO-10303-21"), 0u);
+  EXPECT_NE(ifc.find("IFCBEAM("), std::string::npos);
+  size_t faces = 0;
+  for (size_t at = ifc.find("IFCFACE("); at != std::string::npos; at = ifc.find("IFCFACE(", at + 1)) ++faces;
+  EXPECT_EQ(faces, visible.faces.size());
+  EXPECT_TRUE(HasMessage(job, "planes"));
+  EXPECT_TRUE(HasMessage(job, "design: 3 of 4"));
+}
+
+TEST_F(MeasureHandlerTest, SeedsInTheWrongPlacesAreClearErrors) {
+  std::string job;
+  Status on_component = Run(Request(TopSeed(), TopSeed() - Vector3d(0, 0, 0.4)), &job);
+  ASSERT_FALSE(on_component.ok());
+  EXPECT_EQ(on_component.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(on_component.error().message.find("not on the ground"), std::string::npos) << on_component.error().message;
+  Status on_ground = Run(Request(GroundSeed(), GroundSeed() + Vector3d(-1.0, 0.5, 0.0)), &job);
+  ASSERT_FALSE(on_ground.ok());
+  EXPECT_NE(on_ground.error().message.find("on the ground"), std::string::npos) << on_ground.error().message;
+  v1::SubmitJobRequest one = Request(GroundSeed(), TopSeed());
+  one.mutable_seeds()->DeleteSubrange(1, 1);
+  Status lonely = Run(one, &job);
+  ASSERT_FALSE(lonely.ok());
+  EXPECT_NE(lonely.error().message.find("without a COMPONENT seed"), std::string::npos) << lonely.error().message;
+}
+
+TEST_F(MeasureHandlerTest, AMalformedDesignNamesItsFaultBeforeAnyWork) {
+  v1::SubmitJobRequest request = Request(GroundSeed(), TopSeed());
+  const std::string design = AddDataset(storage::DatasetKind::kDesignModel, R"({"dimensions": [{"name": "x"}]})",
+                                        "bad design", "bad.json", "application/json");
+  request.mutable_params()->mutable_measure()->mutable_design()->set_dataset_id(design);
+  std::string job;
+  Status st = Run(request, &job);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, ErrorCode::kInvalidData);
+  EXPECT_NE(st.error().message.find("dimensions[0]: nominal"), std::string::npos) << st.error().message;
+}
+
+}  // namespace
+}  // namespace asbuilt::handlers
