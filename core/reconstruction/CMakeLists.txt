@@ -9,6 +9,6 @@ find_package(LibArchive REQUIRED)  # tests: image_test_files.h
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 asbuilt_module(reconstruction
-  DEPS asbuilt::common asbuilt::cloud asbuilt::image asbuilt::io
+  DEPS asbuilt::common asbuilt::cloud asbuilt::image asbuilt::io asbuilt::geometry
   PRIVATE_DEPS Ceres::ceres JPEG::JPEG ${GeographicLib_LIBRARIES}
   TEST_DEPS LibArchive::LibArchive asbuilt::synth)

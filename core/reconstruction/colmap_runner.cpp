@@ -13,7 +13,9 @@ namespace {
 
 std::string Flag(std::string_view name, const auto& value) { return fmt::format("--{}={}", name, value); }
 
-std::string_view CommandOf(const std::vector<std::string>& args) { return args.empty() ? "colmap" : args[0]; }
+std::string_view CommandOf(const std::vector<std::string>& args) {
+  return args.empty() ? std::string_view("colmap") : std::string_view(args[0]);
+}
 
 }  // namespace
 
@@ -100,6 +102,14 @@ Result<std::filesystem::path> ColmapRunner::Map(const Progress& progress) const 
                      Flag("image_path", image_dir().string()), Flag("output_path", sparse.string()),
                      Flag("Mapper.num_threads", settings_.threads)},
                     progress);
+  // COLMAP's mapper exits 1 when no pair of images can start a model: the
+  // set does not overlap (or the photos are unrelated).
+  if (!status.ok() && status.error().code == ErrorCode::kFailedPrecondition &&
+      status.error().message.find("No good initial image pair") != std::string::npos) {
+    return MakeError(ErrorCode::kDegenerate,
+                     "no two images overlap enough to start a reconstruction (unrelated photos, too little texture "
+                     "or overlap); " + status.error().message);
+  }
   if (!status.ok()) return status.error();
   std::filesystem::path best;
   size_t best_images = 0;

@@ -19,7 +19,7 @@ Status CheckOptions(const GeotagOptions& o) {
 // it (RTK drones) rarely write a vertical one, and a GNSS height is about
 // 1.5x worse than its horizontal position.
 void SetSigmas(const GeotagOptions& options, ImageGeotag& tag) {
-  if (tag.exif.gps_horizontal_error_m && *tag.exif.gps_horizontal_error_m > 0.0) {
+  if (options.sigma_from_exif && tag.exif.gps_horizontal_error_m && *tag.exif.gps_horizontal_error_m > 0.0) {
     tag.horizontal_sigma_m = *tag.exif.gps_horizontal_error_m;
     tag.vertical_sigma_m = 1.5 * tag.horizontal_sigma_m;
   } else {

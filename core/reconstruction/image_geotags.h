@@ -22,6 +22,7 @@ namespace asbuilt::reconstruction {
 struct GeotagOptions {
   double default_horizontal_sigma_m = 2.0;  // used when the EXIF has no accuracy tag
   double default_vertical_sigma_m = 5.0;
+  bool sigma_from_exif = true;  // false: the defaults for every image, whatever the EXIF says
   bool ignore_gps = false;  // treat every image as untagged
 };
 

@@ -59,6 +59,13 @@ TEST(ImageGeotagsTest, PositionsGoToEnuAroundTheirCentroid) {
   EXPECT_EQ(set->images[0].horizontal_sigma_m, 2.0);   // the default
   EXPECT_TRUE(std::isnan(set->images[4].enu.x()));
   EXPECT_EQ(set->images[0].exif.model, "FC6310");
+
+  GeotagOptions fixed;
+  fixed.sigma_from_exif = false;
+  fixed.default_horizontal_sigma_m = 0.5;
+  auto overridden = ReadGeotags(files, fixed);
+  ASSERT_TRUE(overridden.ok());
+  EXPECT_EQ(overridden->images[1].horizontal_sigma_m, 0.5);  // the EXIF's 2 cm is not used
 }
 
 TEST(ImageGeotagsTest, IgnoringGpsLeavesNoFrame) {

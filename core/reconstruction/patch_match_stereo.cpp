@@ -177,6 +177,10 @@ class PatchMatcher {
 
   void Try(int x, int y, const Plane& candidate) {
     const size_t i = Index(x, y);
+    // Once a surface has spread, most neighbours offer the plane the pixel
+    // already has: scoring it again would change nothing.
+    const Plane& current = planes_[i];
+    if (candidate.normal == current.normal && std::abs(candidate.depth - current.depth) <= 1e-9 * current.depth) return;
     const float cost = Cost(x, y, candidate);
     if (cost < costs_[i]) costs_[i] = cost, planes_[i] = candidate;
   }
@@ -211,49 +215,83 @@ class PatchMatcher {
     Try(x, y, Plane{RandomDepth(rng), RandomNormal(rng, ray)});
   }
 
+  // The reference window around (x, y): its sample positions (clamped at
+  // the image border) and its grey values minus their mean, gathered once
+  // per hypothesis and shared by all source views.
+  struct Window {
+    std::array<float, 65> u, v;  // radius 32, step 1: 65 samples a side
+    std::array<float, 65 * 65> r;
+    int n = 0;
+  };
+
+  void GatherWindow(int x, int y, Window& w) const {
+    const WindowStats& stats = stats_[Index(x, y)];
+    w.n = static_cast<int>(offsets_.size());
+    for (int k = 0; k < w.n; ++k) {
+      w.u[k] = static_cast<float>(std::clamp(x + offsets_[k], 0, ref_.width - 1)) + 0.5f;
+      w.v[k] = static_cast<float>(std::clamp(y + offsets_[k], 0, ref_.height - 1)) + 0.5f;
+    }
+    for (int row = 0; row < w.n; ++row) {
+      const int yy = static_cast<int>(w.v[row]);
+      for (int col = 0; col < w.n; ++col) {
+        w.r[row * w.n + col] = ref_.gray.At(static_cast<int>(w.u[col]), yy) - stats.mean;
+      }
+    }
+  }
+
   float Cost(int x, int y, const Plane& plane) const {
     const Eigen::Vector3d ray = ref_.Ray(x + 0.5, y + 0.5);
     const double c = plane.normal.dot(plane.depth * ray);
     if (!(c < 0.0)) return 2.0f;
     const Eigen::Vector3d m = k_ref_inv_t_ * plane.normal / c;
     const WindowStats& stats = stats_[Index(x, y)];
+    thread_local Window window;
+    GatherWindow(x, y, window);
     std::array<float, 64> view_costs;
     const size_t views = std::min<size_t>(sources_.size(), view_costs.size());
     for (size_t s = 0; s < views; ++s) {
-      const Eigen::Matrix3d h = sources_[s].a + sources_[s].b * m.transpose();
-      view_costs[s] = ViewCost(x, y, h, *sources_[s].view, stats);
+      const Eigen::Matrix3f h = (sources_[s].a + sources_[s].b * m.transpose()).cast<float>();
+      view_costs[s] = ViewCost(window, h, sources_[s].view->gray, stats);
     }
-    std::partial_sort(view_costs.begin(), view_costs.begin() + std::min(best_views_, views), view_costs.begin() + views);
-    float sum = 0.0f;
     const size_t k = std::min(best_views_, views);
-    for (size_t s = 0; s < k; ++s) sum += view_costs[s];
+    std::partial_sort(view_costs.begin(), view_costs.begin() + k, view_costs.begin() + views);
+    float sum = 0.0f;
+    for (size_t i = 0; i < k; ++i) sum += view_costs[i];
     return sum / static_cast<float>(k);
   }
 
-  float ViewCost(int x, int y, const Eigen::Matrix3d& h, const StereoView& src, const WindowStats& stats) const {
-    double sum_s = 0.0, sum_ss = 0.0, sum_rs = 0.0;
-    int n = 0;
-    for (int dy : offsets_) {
-      const int yy = std::clamp(y + dy, 0, ref_.height - 1);
-      const double v = yy + 0.5;
-      for (int dx : offsets_) {
-        const int xx = std::clamp(x + dx, 0, ref_.width - 1);
-        const double u = xx + 0.5;
-        const double w = h(2, 0) * u + h(2, 1) * v + h(2, 2);
-        if (!(w > 1e-9)) return 2.0f;
-        float s = 0.0f;
-        if (!src.gray.Sample((h(0, 0) * u + h(0, 1) * v + h(0, 2)) / w, (h(1, 0) * u + h(1, 1) * v + h(1, 2)) / w, s)) {
-          return 2.0f;  // the window leaves the source image
-        }
-        const double r = ref_.gray.At(xx, yy) - stats.mean;
-        sum_s += s, sum_ss += static_cast<double>(s) * s, sum_rs += r * s, ++n;
+  // 1 - NCC of the window with its image under the homography; 2 when the
+  // window leaves the source image or falls behind it.
+  static float ViewCost(const Window& w, const Eigen::Matrix3f& h, const GrayImage& src, const WindowStats& stats) {
+    const float max_x = static_cast<float>(src.width) - 1.0f, max_y = static_cast<float>(src.height) - 1.0f;
+    float sum_s = 0.0f, sum_ss = 0.0f, sum_rs = 0.0f;
+    for (int row = 0; row < w.n; ++row) {
+      const float v = w.v[row];
+      const float bx = h(0, 1) * v + h(0, 2), by = h(1, 1) * v + h(1, 2), bz = h(2, 1) * v + h(2, 2);
+      const float* r = w.r.data() + row * w.n;
+      for (int col = 0; col < w.n; ++col) {
+        const float u = w.u[col];
+        const float z = h(2, 0) * u + bz;
+        if (!(z > 1e-9f)) return 2.0f;
+        const float inv = 1.0f / z;
+        // Image point -> pixel-centre grid (the 0.5 offset of GrayImage).
+        const float px = (h(0, 0) * u + bx) * inv - 0.5f, py = (h(1, 0) * u + by) * inv - 0.5f;
+        if (!(px >= 0.0f && py >= 0.0f && px < max_x && py < max_y)) return 2.0f;
+        const int x0 = static_cast<int>(px), y0 = static_cast<int>(py);
+        const float fx = px - x0, fy = py - y0;
+        const float* p = src.values.data() + static_cast<size_t>(y0) * src.width + x0;
+        const float top = p[0] + fx * (p[1] - p[0]);
+        const float bottom = p[src.width] + fx * (p[src.width + 1] - p[src.width]);
+        const float value = top + fy * (bottom - top);
+        sum_s += value, sum_ss += value * value, sum_rs += r[col] * value;
       }
     }
-    const double var_s = sum_ss - sum_s * sum_s / n;
-    if (var_s < 1e-10) return 1.0f;
+    const float n = static_cast<float>(w.n * w.n);
+    const float var_s = sum_ss - sum_s * sum_s / n;
+    if (var_s < 1e-8f) return 1.0f;
     // sum (r - mean_r)(s - mean_s) = sum (r - mean_r) s.
-    const double ncc = sum_rs * stats.inv_norm / std::sqrt(var_s);
-    return static_cast<float>(1.0 - std::clamp(ncc, -1.0, 1.0));
+    const float ncc = sum_rs * stats.inv_norm / std::sqrt(var_s);
+    return 1.0f - std::clamp(ncc, -1.0f, 1.0f);
   }
 
   const StereoView& ref_;

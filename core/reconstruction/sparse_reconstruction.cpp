@@ -214,7 +214,8 @@ class SparseRun {
     result_.model = std::move(*aligned);
     result_.georeferenced = true;
     result_.alignment_rms_m = Residuals(result_.model, result_.images, &ImageResult::aligned_residual_m);
-    for (const ImageResult& r : result_.images) {
+    for (ImageResult& r : result_.images) {
+      if (r.registered) r.aligned_centre = result_.model.images.at(r.image_id).Center();
       if (r.registered && r.has_gps && r.aligned_residual_m <= result_.alignment_max_error_m) ++result_.alignment_inliers;
     }
     if (options_.position_priors) {

@@ -41,6 +41,9 @@ struct ImageResult {
   // (NaN when not registered or without GPS).
   double aligned_residual_m = std::numeric_limits<double>::quiet_NaN();
   double final_residual_m = std::numeric_limits<double>::quiet_NaN();
+  // The camera centre right after the GPS alignment (before the prior
+  // adjustment), ENU; NaN when not registered or not georeferenced.
+  Eigen::Vector3d aligned_centre = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 struct StageTime {

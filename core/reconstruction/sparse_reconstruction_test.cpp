@@ -91,5 +91,26 @@ TEST(SparseReconstructionTest, RealPhotosRegisterAndGetAScale) {
   EXPECT_EQ(result->alignment_inliers, 3u);
 }
 
+TEST(SparseReconstructionTest, RealPhotosWithoutGpsHaveAnUnknownScale) {
+  ASBUILT_REQUIRE_REAL_DATA(first, "opensfm-berlin-images/images/01.jpg");
+  std::vector<std::filesystem::path> files;
+  for (const char* name : {"01.jpg", "02.jpg", "03.jpg"}) files.push_back(first.parent_path() / name);
+  GeotagOptions no_gps;
+  no_gps.ignore_gps = true;
+  auto tags = ReadGeotags(files, no_gps);
+  ASSERT_TRUE(tags.ok());
+  TempDir dir;
+  SparseOptions options;
+  options.colmap.max_image_size = 640;
+  options.colmap.threads = 1;
+  auto result = ReconstructSparse(*tags, dir.path() / "ws", options);
+  ASSERT_TRUE(result.ok()) << result.error().ToString();
+  EXPECT_EQ(result->registered(), 3u);
+  EXPECT_FALSE(result->georeferenced);
+  EXPECT_EQ(result->scale_factor, 0.0);
+  ASSERT_FALSE(result->notes.empty());
+  EXPECT_NE(result->notes.back().find("scale unknown"), std::string::npos) << result->notes.back();
+}
+
 }  // namespace
 }  // namespace asbuilt::reconstruction
