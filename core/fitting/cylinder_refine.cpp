@@ -18,18 +18,39 @@ constexpr double kMinGateM = 5.0e-4;
 
 // Geometric distance of one point from the cylinder given by the five
 // tangent-space parameters around (p0, d0, u, v); `q` is the point minus p0.
-struct CylinderResidual {
+// One point's geometric residual |(q - o) x d| - r with its analytic
+// Jacobian: automatic differentiation with 5-wide jets was ~30 % of the
+// samples of the fit_pipes chain under perf (the refinement is 94 % of an
+// object's time). Same residual, same results. Parameters: the axis point's
+// offset (2, in the start's normal plane), the direction's tilt (2, in
+// that plane) and the radius.
+class CylinderResidual : public ceres::SizedCostFunction<1, 2, 2, 1> {
+ public:
   CylinderResidual(const Eigen::Vector3d& q, const Eigen::Vector3d& d0, const Eigen::Vector3d& u,
                    const Eigen::Vector3d& v)
       : q_(q), d0_(d0), u_(u), v_(v) {}
 
-  template <typename T>
-  bool operator()(const T* offset, const T* tilt, const T* radius, T* residual) const {
-    using Vec = Eigen::Matrix<T, 3, 1>;
-    const Vec w = q_.cast<T>() - offset[0] * u_.cast<T>() - offset[1] * v_.cast<T>();
-    Vec d = d0_.cast<T>() + tilt[0] * u_.cast<T>() + tilt[1] * v_.cast<T>();
-    d /= d.norm();
-    residual[0] = w.cross(d).norm() - radius[0];
+  bool Evaluate(double const* const* params, double* residual, double** jacobians) const override {
+    const double* offset = params[0];
+    const double* tilt = params[1];
+    const Eigen::Vector3d w = q_ - offset[0] * u_ - offset[1] * v_;
+    const Eigen::Vector3d e = d0_ + tilt[0] * u_ + tilt[1] * v_;
+    const double en = e.norm();
+    const Eigen::Vector3d d = e / en;
+    const Eigen::Vector3d c = w.cross(d);
+    const double n = c.norm();
+    residual[0] = n - params[2][0];
+    if (jacobians == nullptr) return true;
+    const Eigen::Vector3d cn = n > 1e-300 ? Eigen::Vector3d(c / n) : Eigen::Vector3d::Zero();
+    if (jacobians[0] != nullptr) {  // dc/d(offset_k) = -basis_k x d
+      jacobians[0][0] = -cn.dot(u_.cross(d));
+      jacobians[0][1] = -cn.dot(v_.cross(d));
+    }
+    if (jacobians[1] != nullptr) {  // dd/d(tilt_k) = (I - d d^T) basis_k / |e|
+      jacobians[1][0] = cn.dot(w.cross((u_ - d.dot(u_) * d) / en));
+      jacobians[1][1] = cn.dot(w.cross((v_ - d.dot(v_) * d) / en));
+    }
+    if (jacobians[2] != nullptr) jacobians[2][0] = -1.0;
     return true;
   }
 
@@ -225,8 +246,7 @@ SolveOutcome Solve(const PointCloud& cloud, std::span<const uint32_t> inliers, c
   const size_t stride = std::max<size_t>(1, (inliers.size() + o.max_solver_points - 1) / o.max_solver_points);
   for (size_t k = 0; k < inliers.size(); k += stride) {
     const Eigen::Vector3d q = cloud.positions()[inliers[k]].cast<double>() - start.point;
-    auto* cost = new ceres::AutoDiffCostFunction<CylinderResidual, 1, 2, 2, 1>(new CylinderResidual(q, d0, u, v));
-    problem.AddResidualBlock(cost, &loss, offset, tilt, &radius);
+    problem.AddResidualBlock(new CylinderResidual(q, d0, u, v), &loss, offset, tilt, &radius);
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
