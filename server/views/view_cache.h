@@ -1,7 +1,8 @@
 // Views of dataset files, kept in the store's derived-data cache under
-// "view:v1:<file sha256>": the first request for a file reads the cloud,
-// builds its ViewLod and stores the view file as a blob; later requests (and
-// later server runs) read the header once and then only the tiles asked for.
+// "view:v2:<file sha256>" (v2: isolated points wait for level 2): the first
+// request for a file reads the cloud, builds its ViewLod and stores the view
+// file as a blob; later requests (and later server runs) read the header
+// once and then only the tiles asked for.
 // One build runs at a time (a 20M-point cloud takes ~1 GiB while it builds);
 // a second request for the same file waits for the first and reuses it.
 #pragma once
@@ -42,7 +43,7 @@ class ViewCache {
   // The view file of a view Get returned, for ReadViewTilePart.
   Result<storage::BlobReader> Open(const CachedView& view) const { return blobs_.Open(view.sha256); }
 
-  static std::string Key(const std::string& file_sha256) { return "view:v1:" + file_sha256; }
+  static std::string Key(const std::string& file_sha256) { return "view:v2:" + file_sha256; }
 
  private:
   Result<std::shared_ptr<const CachedView>> Load(const std::string& key);

@@ -12,6 +12,9 @@ namespace {
 constexpr uint32_t kMaxLevels = 12;
 constexpr uint32_t kMaxFinestBits = 20;  // 3 x 20 bits fit a 64-bit Morton code
 constexpr uint8_t kUnassigned = 0xff;
+// Points alone in their cell at levels 0 and 1 wait for level 2 (or the last):
+// finer cells are often a point each on real surfaces, coarse ones are not.
+constexpr uint32_t kIsolatedLevels = 2;
 
 struct CodedPoint {
   uint64_t code;   // Morton code of the finest grid cell
@@ -84,8 +87,11 @@ std::vector<CodedPoint> CodePoints(const PointCloud& cloud, const ViewLod& lod, 
 }
 
 // Gives `level` to one not yet assigned point of every grid cell (a run of
-// equal code >> shift); returns how many points are still unassigned.
-uint64_t AssignLevel(const std::vector<CodedPoint>& coded, uint32_t shift, uint8_t level,
+// equal code >> shift); returns how many points are still unassigned. With
+// `skip_isolated`, a point alone in its cell is left for a finer level:
+// outliers and mixed pixels are alone at coarse levels, and would otherwise
+// make up much of the first view of a scan.
+uint64_t AssignLevel(const std::vector<CodedPoint>& coded, uint32_t shift, uint8_t level, bool skip_isolated,
                      std::vector<uint8_t>& levels) {
   uint64_t unassigned = 0;
   size_t begin = 0;
@@ -96,6 +102,11 @@ uint64_t AssignLevel(const std::vector<CodedPoint>& coded, uint32_t shift, uint8
     // Start in the middle of the cell's run: in Morton order that is a point
     // near the cell's centre more often than the first one.
     const size_t n = end - begin;
+    if (skip_isolated && n == 1) {
+      unassigned += levels[begin] == kUnassigned ? 1 : 0;
+      begin = end;
+      continue;
+    }
     bool taken = false;
     for (size_t k = 0; k < n; ++k) {
       const size_t at = begin + (n / 2 + k) % n;
@@ -199,7 +210,11 @@ Result<ViewLod> BuildViewLod(const PointCloud& cloud, const ViewLodOptions& opti
     if (!progress.Update("view: levels", 0.4 + 0.5 * level / options.max_levels)) {
       return MakeError(ErrorCode::kCancelled, "cancelled");
     }
-    left = AssignLevel(coded, 3 * (finest_bits - root_bits - level), static_cast<uint8_t>(level), levels);
+    const uint32_t shift = 3 * (finest_bits - root_bits - level);
+    const bool skip_isolated = level < kIsolatedLevels && level + 1 < options.max_levels;
+    left = AssignLevel(coded, shift, static_cast<uint8_t>(level), skip_isolated, levels);
+    // A cloud of isolated points only (very sparse) still needs a root.
+    if (level == 0 && left == coded.size()) left = AssignLevel(coded, shift, 0, false, levels);
   }
   if (left > 0) {
     for (uint8_t& l : levels) {

@@ -8,6 +8,9 @@
 // levels did not keep; the last level keeps every point left. So any set of
 // levels 0..l is a uniform subsample at that resolution, whatever the scan
 // density, and all tiles together hold every finite point exactly once.
+// At levels 0 and 1 a point alone in its cell (an outlier, a mixed pixel)
+// is left for level 2, so the first view shows surfaces rather than noise
+// (unless every point is alone: a very sparse cloud keeps them in level 0).
 #pragma once
 
 #include <Eigen/Core>

@@ -111,6 +111,41 @@ TEST(ViewLod, LevelsRefineSpacingWhateverTheDensity) {
   EXPECT_NEAR(static_cast<double>(sparse), 196.0, 30.0);
 }
 
+TEST(ViewLod, IsolatedPointsWaitForLevelTwo) {
+  // A floor (dense) with 40 stray returns floating above it, each alone in
+  // its cell at the coarse levels.
+  PointCloud cloud = Floor(300, 0.01);
+  const size_t floor_points = cloud.size();
+  for (int k = 0; k < 40; ++k) {
+    cloud.AddGlobal(Eigen::Vector3d(500000.0 + 0.07 * k, 4000000.0 + 0.05 * k, 101.5 + 0.03 * k));
+  }
+  auto lod = BuildViewLod(cloud);
+  ASSERT_TRUE(lod.ok()) << lod.error().ToString();
+  ExpectWellFormed(cloud, *lod);
+  std::map<uint32_t, int> stray_levels;
+  for (const ViewTileRange& t : lod->tiles) {
+    for (uint64_t k = t.first; k < t.first + t.count; ++k) {
+      if (lod->order[k] >= floor_points) ++stray_levels[t.level];
+    }
+  }
+  ASSERT_EQ(stray_levels.size(), 1u);
+  EXPECT_EQ(stray_levels.begin()->first, std::min(2u, lod->level_count - 1));
+  EXPECT_EQ(stray_levels.begin()->second, 40);
+  // The root still samples the floor: one point per occupied cell.
+  EXPECT_EQ(lod->tiles[0].count, 128u * 128u);
+  for (uint32_t l = 0; l + 1 < lod->level_count; ++l) ExpectOnePointPerCell(cloud, *lod, l);
+}
+
+TEST(ViewLod, ASparseCloudOfIsolatedPointsKeepsThemAtTheRoot) {
+  PointCloud cloud(Eigen::Vector3d::Zero());
+  for (int k = 0; k < 10; ++k) cloud.AddGlobal(Eigen::Vector3d(10.0 * k, 3.0 * k, 0.0));
+  auto lod = BuildViewLod(cloud);
+  ASSERT_TRUE(lod.ok()) << lod.error().ToString();
+  ExpectWellFormed(cloud, *lod);
+  ASSERT_EQ(lod->tiles.size(), 1u);
+  EXPECT_EQ(lod->tiles[0].count, 10u);
+}
+
 TEST(ViewLod, NonFinitePointsAreLeftOut) {
   PointCloud cloud = Floor(50, 0.1);
   cloud.positions()[7] = Eigen::Vector3f(std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f);

@@ -14,6 +14,7 @@ const fmtVec = (v: readonly number[]) => v.map((x) => x.toFixed(3)).join(", ");
 export class PicksPanel {
   readonly element: HTMLElement;
   private readonly body: HTMLElement;
+  private readonly footer: HTMLElement;
 
   constructor(
     private readonly picks: PickGroups,
@@ -22,11 +23,13 @@ export class PicksPanel {
     this.body = h("div", { class: "picks-body" });
     const newObject = h("button", { class: "btn small", title: "New object (N)", "data-testid": "new-object" }, "+ Object");
     newObject.addEventListener("click", () => picks.newObject());
+    this.footer = h("div", { class: "picks-footer" });
     this.element = h(
       "section",
       { class: "panel picks" },
       h("header", { class: "panel-head" }, h("h2", {}, "Seed picks"), newObject),
       this.body,
+      this.footer,
     );
     picks.onChange(() => this.render());
     this.render();
@@ -66,7 +69,9 @@ export class PicksPanel {
     fit.addEventListener("click", () => this.hooks.fitPipes());
     const measure = h("button", { class: "btn", "data-testid": "submit-measure", disabled: !(this.picks.seed("ground") && this.picks.seed("component")), title: "M" }, "Measure");
     measure.addEventListener("click", () => this.hooks.measure());
-    this.body.append(h("h3", {}, "Measure seeds"), seeds, h("div", { class: "submit-row" }, fit, measure));
+    this.body.append(h("h3", {}, "Measure seeds"), seeds);
+    clear(this.footer);
+    this.footer.append(h("div", { class: "submit-row" }, fit, measure));
   }
 }
 

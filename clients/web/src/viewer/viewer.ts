@@ -189,7 +189,8 @@ export class Viewer {
       const s = projectToScreen(vp, width, height, l.anchor);
       const shown = s !== null && s.x >= 0 && s.y >= 0 && s.x <= width && s.y <= height;
       l.element.style.display = shown ? "" : "none";
-      if (s) l.element.style.transform = `translate(${Math.round(s.x)}px, ${Math.round(s.y)}px)`;
+      // Kept inside the view: a label whose anchor is near the right edge shifts left.
+      if (s) l.element.style.transform = `translate(${Math.round(Math.min(s.x, width - l.element.offsetWidth - 12))}px, ${Math.round(s.y)}px)`;
     }
   }
 
