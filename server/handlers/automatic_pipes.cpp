@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/fitting/cylinder_detection.h"
+#include "core/fitting/pipe_ends.h"
 #include "core/fitting/pipe_trimming.h"
 
 namespace asbuilt::handlers {
@@ -33,9 +34,13 @@ Result<std::vector<FittedPipe>> DetectPipes(const PreparedCloud& prepared, const
     auto snapped = SnapToCatalog(d.cylinder.radius, snap);
     if (!snapped.ok()) return snapped.error();
     pipe.snap = *snapped;
-    auto segments = TrimCylinder(prepared.cloud, pipe.fit.inliers, pipe.fit.cylinder, trim);
-    if (!segments.ok()) return segments.error();
-    pipe.segments = std::move(*segments);
+    // As for picked pipes, with no pick: every piece is kept, cut at flange
+    // joints and tees, ends moved back at elbows and reducers.
+    auto ends = TrimPipeEnds(prepared.cloud, *prepared.tree, prepared.scale, pipe.fit.inliers, pipe.fit.cylinder, {},
+                             trim);
+    if (!ends.ok()) return ends.error();
+    pipe.segments = std::move(ends->segments);
+    pipe.end_kinds = std::move(ends->end_kinds);
     if (pipe.segments.empty()) continue;  // shorter than min_segment_length: not a pipe to report
     pipes.push_back(std::move(pipe));
   }
