@@ -84,7 +84,9 @@ struct UavImageSet {
 };
 
 // Renders and writes the set. out_dir is created when missing; files in it
-// are replaced. Errors: kInvalidArgument (named option; an empty plan; a
+// are replaced (photos of an earlier, larger set stay: use a fresh folder).
+// The photos are rendered one after the other, each in parallel rows
+// (options.render.threads). Errors: kInvalidArgument (named option; an empty plan; a
 // site origin off the globe; a photo taken inside an object or under the
 // ground, naming the photo and the object), kFailedPrecondition (scene not
 // finalised), kIoError naming the path that cannot be written, kCancelled.
