@@ -9,10 +9,6 @@
 namespace asbuilt::views {
 namespace {
 
-ReadAt ReaderOf(const storage::BlobReader& blob) {
-  return [&blob](uint64_t offset, void* buffer, size_t n) { return blob.ReadAt(offset, buffer, n); };
-}
-
 Result<PointCloud> ReadCloud(const std::filesystem::path& path, const std::string& what) {
   io::ReadOptions options;
   options.non_finite = io::NonFinitePolicy::kDrop;  // a viewer shows what can be shown
@@ -22,6 +18,10 @@ Result<PointCloud> ReadCloud(const std::filesystem::path& path, const std::strin
 }
 
 }  // namespace
+
+ReadAt BlobReadAt(const storage::BlobReader& blob) {
+  return [&blob](uint64_t offset, void* buffer, size_t n) { return blob.ReadAt(offset, buffer, n); };
+}
 
 Result<std::shared_ptr<const CachedView>> ViewCache::Load(const std::string& key) {
   {
@@ -33,7 +33,7 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Load(const std::string& key
   if (!entry->has_value()) return MakeError(ErrorCode::kNotFound, "no cached view " + key);
   auto blob = blobs_.Open((*entry)->sha256);
   if (!blob.ok()) return blob.error();
-  auto header = ReadViewLodHeader(ReaderOf(*blob), blob->size(), "cached view " + key);
+  auto header = ReadViewLodHeader(BlobReadAt(*blob), blob->size(), "cached view " + key);
   if (!header.ok()) return header.error();
   auto view = std::make_shared<const CachedView>(CachedView{(*entry)->sha256, std::move(*header)});
   std::lock_guard<std::mutex> lock(loaded_mutex_);

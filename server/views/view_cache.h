@@ -24,6 +24,9 @@ struct ViewCacheOptions {
   uint64_t cache_budget_bytes = uint64_t{32} << 30;  // the derived-data cache, least recently used go first
 };
 
+// Positional reads of a blob, as the view file readers take them.
+ReadAt BlobReadAt(const storage::BlobReader& blob);
+
 struct CachedView {
   std::string sha256;  // of the view file's blob
   ViewLodHeader header;

@@ -114,8 +114,7 @@ grpc::Status ViewServiceImpl::GetViewTiles(grpc::ServerContext* context, const v
   if (auto st = CheckTileList(*request, header.tiles.size()); !st.ok()) return api::ToGrpcStatus(st.error());
   auto blob = cache_.Open(**view);
   if (!blob.ok()) return api::ToGrpcStatus(blob.error());
-  const storage::BlobReader& reader = *blob;
-  const ReadAt read = [&reader](uint64_t offset, void* buffer, size_t n) { return reader.ReadAt(offset, buffer, n); };
+  const ReadAt read = BlobReadAt(*blob);
   const std::string what = "view of dataset " + request->dataset_id();
   for (uint32_t tile : request->tiles()) {
     const uint32_t total = header.tiles[tile].count;

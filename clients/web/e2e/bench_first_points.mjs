@@ -7,10 +7,9 @@
 //   node e2e/bench_first_points.mjs --asbuiltd BIN --asbuilt BIN --cloud FILE --static DIR --work DIR [--runs 5] [--shots DIR]
 import { mkdirSync, statSync } from "node:fs";
 import { join } from "node:path";
-import { log, openBrowser, runCommand, startServer } from "./harness.mjs";
+import { log, openBrowser, parseArgs, runCommand, startServer } from "./harness.mjs";
 
-const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => (a.startsWith("--") ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
-for (const k of ["asbuiltd", "asbuilt", "cloud", "static", "work"]) if (!args[k]) throw new Error(`missing --${k}`);
+const args = parseArgs(process.argv.slice(2), ["asbuiltd", "asbuilt", "cloud", "static", "work"]);
 const runs = Number(args.runs ?? 5);
 
 async function open(browser, url, datasetId, shot) {

@@ -10,11 +10,10 @@
 //   node e2e/dashboard_e2e.mjs --asbuiltd BIN --synth BIN --static DIR --work DIR --artifacts DIR
 import { createWriteStream, mkdirSync, readFileSync, rmSync } from "node:fs";
 import { join } from "node:path";
-import { log, openBrowser, runCommand, startServer } from "./harness.mjs";
+import { log, openBrowser, parseArgs, runCommand, startServer } from "./harness.mjs";
 import { clickTargets, pickDistanceToAxis } from "./rack_geometry.mjs";
 
-const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => (a.startsWith("--") ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
-for (const k of ["asbuiltd", "synth", "static", "work", "artifacts"]) if (!args[k]) throw new Error(`missing --${k}`);
+const args = parseArgs(process.argv.slice(2), ["asbuiltd", "synth", "static", "work", "artifacts"]);
 // The two pipes picked: long straight runs the default stations see well.
 const PIPES = ["L-01 pipe 4", "L-05 pipe 1"];
 
@@ -97,7 +96,7 @@ async function main() {
     let shotRunning = false;
     const deadline = Date.now() + 600_000;
     for (;;) {
-      const state = await page.getAttribute("[data-testid=job-state]", "textContent").catch(() => null) ?? (await page.textContent("[data-testid=job-state]"));
+      const state = await page.textContent("[data-testid=job-state]");
       const width = parseFloat((await page.getAttribute("[data-testid=job-progress]", "style")).match(/width:\s*([\d.]+)%/)?.[1] ?? "0");
       seen.add(`${state}:${width > 0 && width < 100 ? "partial" : width}`);
       if (state === "running" && width > 0 && !shotRunning) {

@@ -15,6 +15,14 @@ export const CHROMIUM_FLAGS = [
   "--enable-unsafe-swiftshader",
 ];
 
+// "--name value" pairs of the command line; `required` names must be there.
+export function parseArgs(argv, required) {
+  const args = {};
+  for (let i = 0; i < argv.length; i++) if (argv[i].startsWith("--")) args[argv[i].slice(2)] = argv[++i];
+  for (const k of required) if (!args[k]) throw new Error(`missing --${k}`);
+  return args;
+}
+
 export function log(...args) {
   console.log(`[${new Date().toISOString().slice(11, 23)}]`, ...args);
 }

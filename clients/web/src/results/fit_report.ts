@@ -2,6 +2,7 @@
 // seed object, global coordinates. Unknown members are ignored; a member of
 // the wrong type is an error naming it, never a silently wrong cylinder.
 import type { Vec3 } from "../api/client";
+import { finite, vec3 } from "./json_fields";
 
 export interface PipeSegment {
   start: Vec3;
@@ -20,19 +21,6 @@ export interface PipeResult {
   segments: PipeSegment[];
 }
 
-function vec(v: unknown, what: string): Vec3 {
-  if (!Array.isArray(v) || v.length !== 3 || !v.every((x) => typeof x === "number" && Number.isFinite(x))) {
-    throw new Error(`report.json: ${what} is not [x, y, z]`);
-  }
-  return [v[0], v[1], v[2]];
-}
-
-function numberOrNull(v: unknown, what: string): number | null {
-  if (v === null || v === undefined) return null;
-  if (typeof v !== "number" || !Number.isFinite(v)) throw new Error(`report.json: ${what} is not a number`);
-  return v;
-}
-
 export function parseFitReport(text: string): PipeResult[] {
   const json = JSON.parse(text) as { pipes?: unknown };
   if (!json || !Array.isArray(json.pipes)) throw new Error("report.json: no pipes array");
@@ -44,17 +32,17 @@ export function parseFitReport(text: string): PipeResult[] {
     return {
       id: p.id,
       verdict: p.verdict,
-      picks: Array.isArray(p.picks) ? p.picks.map((q, k) => vec(q, `${where}.picks[${k}]`)) : [],
-      radius: numberOrNull(p.radius, `${where}.radius`),
+      picks: Array.isArray(p.picks) ? p.picks.map((q, k) => vec3(q, `${where}.picks[${k}]`)) : [],
+      radius: finite(p.radius, `${where}.radius`, null),
       nominal:
         nominal && typeof nominal.size === "string"
           ? { size: nominal.size, od: Number(nominal.od), standard: String(nominal.standard ?? "") }
           : null,
-      length: numberOrNull(p.length, `${where}.length`),
-      rms: numberOrNull(p.rms, `${where}.rms`),
+      length: finite(p.length, `${where}.length`, null),
+      rms: finite(p.rms, `${where}.rms`, null),
       segments: segments.map((s: Record<string, unknown>, k: number) => ({
-        start: vec(s.start, `${where}.segments[${k}].start`),
-        end: vec(s.end, `${where}.segments[${k}].end`),
+        start: vec3(s.start, `${where}.segments[${k}].start`),
+        end: vec3(s.end, `${where}.segments[${k}].end`),
         length: Number(s.length),
       })),
     };

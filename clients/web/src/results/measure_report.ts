@@ -4,6 +4,7 @@
 // dashboard draws is read; unknown members are ignored, a drawn member of
 // the wrong type is an error naming it.
 import type { Vec3 } from "../api/client";
+import { finite, vec3 } from "./json_fields";
 
 export interface MeasuredEdge {
   id: string;
@@ -29,19 +30,6 @@ export interface MeasureResult {
   checks: { name: string; pass: boolean }[];
 }
 
-function vec(v: unknown, what: string): Vec3 {
-  if (!Array.isArray(v) || v.length !== 3 || !v.every((x) => typeof x === "number" && Number.isFinite(x))) {
-    throw new Error(`report.json: ${what} is not [x, y, z]`);
-  }
-  return [v[0], v[1], v[2]];
-}
-
-function num(v: unknown, what: string, fallback?: number): number {
-  if ((v === undefined || v === null) && fallback !== undefined) return fallback;
-  if (typeof v !== "number" || !Number.isFinite(v)) throw new Error(`report.json: ${what} is not a number`);
-  return v;
-}
-
 const idText = (v: unknown): string => (Array.isArray(v) ? v.join("-") : String(v ?? ""));
 
 export function parseMeasureReport(text: string): MeasureResult {
@@ -49,19 +37,19 @@ export function parseMeasureReport(text: string): MeasureResult {
   if (!json || !Array.isArray(json.edges)) throw new Error("report.json: no edges array (not a measure report)");
   const edges = json.edges.map((e: Record<string, unknown>, i: number) => ({
     id: idText(e.id),
-    start: vec(e.start, `edges[${i}].start`),
-    end: vec(e.end, `edges[${i}].end`),
-    length: num(e.length, `edges[${i}].length`),
+    start: vec3(e.start, `edges[${i}].start`),
+    end: vec3(e.end, `edges[${i}].end`),
+    length: finite(e.length, `edges[${i}].length`)!,
     open: e.open === true,
-    uncertainty: num(e.uncertainty, `edges[${i}].uncertainty`, 0),
+    uncertainty: finite(e.uncertainty, `edges[${i}].uncertainty`, 0)!,
   }));
   const dims = Array.isArray(json.dimensions) ? json.dimensions : [];
   const dimensions = dims.map((d: Record<string, unknown>, i: number) => ({
     name: String(d.name ?? `dimension ${i + 1}`),
     kind: String(d.kind ?? ""),
-    value: num(d.value, `dimensions[${i}].value`),
+    value: finite(d.value, `dimensions[${i}].value`)!,
     unit: String(d.unit ?? "m"),
-    uncertainty: num(d.uncertainty, `dimensions[${i}].uncertainty`, 0),
+    uncertainty: finite(d.uncertainty, `dimensions[${i}].uncertainty`, 0)!,
   }));
   const design = json.design as { checks?: Record<string, unknown>[] } | undefined;
   const checks = (design?.checks ?? []).map((c) => ({ name: String(c.name ?? ""), pass: c.pass === true }));
