@@ -4,7 +4,9 @@
 #include <vector>
 
 #include "server/handlers/fit_pipes_handler.h"
+#include "server/handlers/measure_handler.h"
 #include "server/handlers/preprocess_handler.h"
+#include "server/handlers/segment_handler.h"
 
 namespace asbuilt::handlers {
 
@@ -14,6 +16,8 @@ Status RegisterBuiltinHandlers(jobs::HandlerRegistry& registry) {
   std::vector<std::unique_ptr<jobs::JobHandler>> handlers;
   handlers.push_back(std::make_unique<PreprocessHandler>());
   handlers.push_back(std::make_unique<FitPipesHandler>());
+  handlers.push_back(std::make_unique<MeasureHandler>());
+  handlers.push_back(std::make_unique<SegmentHandler>());
   for (auto& handler : handlers) {
     if (auto st = registry.Register(std::move(handler)); !st.ok()) return st;
   }
