@@ -104,8 +104,10 @@ Result<std::filesystem::path> ColmapRunner::Map(const Progress& progress) const 
                     progress);
   // COLMAP's mapper exits 1 when no pair of images can start a model: the
   // set does not overlap (or the photos are unrelated).
+  // (With no match at all it only says "failed to create sparse model".)
+  const auto said = [&status](std::string_view what) { return status.error().message.find(what) != std::string::npos; };
   if (!status.ok() && status.error().code == ErrorCode::kFailedPrecondition &&
-      status.error().message.find("No good initial image pair") != std::string::npos) {
+      (said("No good initial image pair") || said("failed to create sparse model"))) {
     return MakeError(ErrorCode::kDegenerate,
                      "no two images overlap enough to start a reconstruction (unrelated photos, too little texture "
                      "or overlap); " + status.error().message);

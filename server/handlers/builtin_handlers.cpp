@@ -7,6 +7,7 @@
 #include "server/handlers/measure_handler.h"
 #include "server/handlers/preprocess_handler.h"
 #include "server/handlers/segment_handler.h"
+#include "server/handlers/reconstruct_handler.h"
 
 namespace asbuilt::handlers {
 
@@ -18,6 +19,7 @@ Status RegisterBuiltinHandlers(jobs::HandlerRegistry& registry) {
   handlers.push_back(std::make_unique<FitPipesHandler>());
   handlers.push_back(std::make_unique<MeasureHandler>());
   handlers.push_back(std::make_unique<SegmentHandler>());
+  handlers.push_back(std::make_unique<ReconstructHandler>());
   for (auto& handler : handlers) {
     if (auto st = registry.Register(std::move(handler)); !st.ok()) return st;
   }
