@@ -13,7 +13,8 @@ endif()
 
 # PCL and Open3D stay in the reference_*.cpp files; the rest of bench/ never
 # sees them (reference_libraries.h, reference_cylinder.h are plain).
-add_library(asbuilt_bench_references STATIC reference_pcl.cpp reference_pcl_cylinder.cpp reference_open3d.cpp)
+add_library(asbuilt_bench_references STATIC reference_pcl.cpp reference_pcl_cylinder.cpp reference_open3d.cpp
+  reference_dbscan.cpp)
 target_include_directories(asbuilt_bench_references PRIVATE "${PROJECT_SOURCE_DIR}" ${PCL_INCLUDE_DIRS})
 target_compile_definitions(asbuilt_bench_references PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(asbuilt_bench_references PUBLIC Eigen3::Eigen
