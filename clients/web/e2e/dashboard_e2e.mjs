@@ -141,8 +141,40 @@ async function main() {
     for (const pipe of pipes) {
       check(radii.some((r) => Math.abs(r - pipe.cylinder.radius) < 0.003), `pipes.step has a cylinder of radius ${pipe.cylinder.radius} (found ${radii.join(", ")})`);
     }
+    // measure from a ground and a component seed (column 2A): the page shows
+    // either the wireframe with dimensions or the server's reason, word for word.
+    const floor = truth.objects.find((o) => o.type === "floor");
+    const column = truth.objects.find((o) => o.type === "column" && o.name === "column 2A");
+    const station = truth.acquisition.positions[0];
+    for (const [key, object, target] of [["g", floor, [500005.0, 3999999.8, 100.0]], ["c", column, [500005.9, 4000000.8, 101.2]]]) {
+      const camera = [target[0] + 0.45 * (station[0] - target[0]), target[1] + 0.45 * (station[1] - target[1]), target[2] + 0.45 * (station[2] - target[2])];
+      await page.evaluate(([c, t]) => window.__asbuilt.setView(c, t), [camera, target]);
+      await page.waitForTimeout(1500);
+      await page.keyboard.press(key);
+      const at = await page.evaluate(([id, p]) => window.__asbuilt.clickableOn(id, p, 0.4), [object.id, target]);
+      check(at, `a pickable point of ${object.name} near ${target}`);
+      await page.mouse.click(at.x, at.y);
+      await page.waitForTimeout(200);
+    }
+    await page.keyboard.press("m");
+    await page.waitForFunction(() => document.querySelectorAll("[data-testid=job-row]").length === 2, null, { timeout: 20_000 });
+    await page.waitForFunction(() => ["succeeded", "failed", "cancelled"].includes(document.querySelector("[data-testid=job-state]")?.textContent ?? ""), null, { timeout: 600_000, polling: 250 });
+    const measureState = await page.textContent("[data-testid=job-state]");
+    const measureId = await page.getAttribute("[data-testid=job-row].selected", "data-id");
+    const serverJob = await (await fetch(`${server.url}/v1/jobs/${measureId}`)).json();
+    check(serverJob.type === "JOB_TYPE_MEASURE", `the selected job is the measure job: ${serverJob.type}`);
+    if (measureState === "succeeded") {
+      await page.waitForFunction(() => (window.__asbuilt.results()?.edges ?? 0) > 0, null, { timeout: 30_000 });
+      log("measure succeeded:", JSON.stringify(await page.evaluate(() => window.__asbuilt.results())));
+    } else {
+      const shown = await page.textContent("[data-testid=job-error]");
+      check(shown.includes(serverJob.error.reason), `the page shows the server's reason "${serverJob.error.reason}", got "${shown}"`);
+      log(`measure ${measureState}; the page shows the server's reason: ${serverJob.error.reason}`);
+    }
+    await shot(page, `measure-${measureState}`);
+
     check(pageErrors.length === 0, `no page errors: ${pageErrors.join("; ")}`);
-    log("PASS: upload, view, picks, fit, live progress, two cylinders with nominal sizes, STEP download");
+    log("PASS: upload, view, picks, fit, live progress, two cylinders with nominal sizes, STEP download, measure from two seeds");
   } finally {
     await browser.close();
     await server.stop();

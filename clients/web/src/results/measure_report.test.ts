@@ -23,7 +23,9 @@ describe("parseMeasureReport", () => {
     expect(r.edges[0]).toMatchObject({ id: "0-1", length: 12.0, open: false, uncertainty: 0.002 });
     expect(r.edges[1].open).toBe(true);
     expect(r.edges[1].uncertainty).toBe(0);
-    expect(r.dimensions.map((d) => dimensionText(d.value, d.unit, d.uncertainty))).toEqual(["12.000 m ± 2 mm", "90.2° ± 0.1°"]);
+    expect(r.dimensions.map((d) => dimensionText(d.value, d.unit, d.uncertainty))).toEqual(["12.000 m ± 2.0 mm", "90.2° ± 0.1°"]);
+    expect(dimensionText(1.2, "m", 0.0003)).toBe("1.200 m ± 0.3 mm");
+    expect(dimensionText(1.2, "m", 0.012)).toBe("1.200 m ± 12 mm");
     expect(r.checks).toEqual([{ name: "length", pass: true }, { name: "height", pass: false }]);
   });
 

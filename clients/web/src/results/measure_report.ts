@@ -59,5 +59,6 @@ export function parseMeasureReport(text: string): MeasureResult {
 // "1.234 m ± 2 mm", "90.1°": as the labels show a value.
 export function dimensionText(value: number, unit: string, uncertainty = 0): string {
   if (unit === "deg") return `${value.toFixed(1)}°${uncertainty > 0 ? ` ± ${uncertainty.toFixed(1)}°` : ""}`;
-  return `${value.toFixed(3)} m${uncertainty > 0 ? ` ± ${(uncertainty * 1000).toFixed(0)} mm` : ""}`;
+  const mm = uncertainty * 1000;
+  return `${value.toFixed(3)} m${uncertainty > 0 ? ` ± ${mm < 10 ? mm.toFixed(1) : mm.toFixed(0)} mm` : ""}`;
 }

@@ -116,7 +116,7 @@ export class App {
       "aside",
       { class: "sidebar right" },
       picksPanel.element,
-      h("section", { class: "panel" }, h("header", { class: "panel-head" }, h("h2", {}, "Results")), this.resultsBox),
+      h("section", { class: "panel results-panel" }, h("header", { class: "panel-head" }, h("h2", {}, "Results")), this.resultsBox),
       h("section", { class: "panel grow" }, h("header", { class: "panel-head" }, h("h2", {}, "Job")), this.jobs.detail),
     );
     return h("div", { class: "app" }, header, h("div", { class: "workspace" }, left, center, right), this.toasts);
