@@ -36,7 +36,9 @@ struct AxisFrame {
 template <typename Visit>
 void NearAxis(const PointCloud& cloud, const KdTree& tree, const AxisFrame& f, double t0, double t1, double outer,
               Visit&& visit) {
-  const double step = std::clamp(outer, 0.02, 0.25);
+  // Slabs two radii long: a ball of sqrt(2) radii covers one with fewer
+  // repeat visits than shorter slabs (each point is kept in one slab).
+  const double step = std::clamp(2.0 * outer, 0.02, 0.5);
   const float ball = static_cast<float>(std::hypot(outer, 0.5 * step));
   std::vector<uint32_t> idx;
   std::vector<float> d2;

@@ -375,6 +375,13 @@ Result<PipeEnds> TrimPipeEnds(const PointCloud& cloud, const KdTree& tree, const
     }
     keep[best] = true;
   }
+  if (cuts.empty()) {  // one piece: the first trimming stands (a long pipe's sort is not repeated)
+    for (auto& segment : *trimmed) {
+      out.segments.push_back(std::move(segment));
+      out.end_kinds.push_back({PipeEndKind::kOpen, PipeEndKind::kOpen});
+    }
+    pieces.clear();
+  }
   for (size_t k = 0; k < pieces.size(); ++k) {
     if (!keep[k]) continue;
     std::vector<uint32_t> own;
