@@ -148,20 +148,27 @@ TEST_F(StackTest, AJobOnAnotherJobsArtifactWaitsForItThenRuns) {
 
 TEST_F(StackTest, AJobTypeWithoutAHandlerFailsWithAClearReasonAndDependantsFailToo) {
   const std::string cloud = UploadCloud("floor.ply", 10);
-  v1::SubmitJobRequest segment;  // no segment handler in this build yet
-  segment.set_type(v1::JOB_TYPE_SEGMENT);
-  segment.add_inputs()->set_dataset_id(cloud);
-  const v1::Job job = Submit(segment);
+  // A minimal IFC4 file as the design.
+  const std::string ifc =
+      "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('d.ifc','',(''),(''),'','','');\n"
+      "FILE_SCHEMA(('IFC4'));\nENDSEC;\nDATA;\nENDSEC;\nEND-ISO-10303-21;\n";
+  v1::UploadStatus design;
+  ASSERT_TRUE(Upload(ifc, v1::DATASET_KIND_DESIGN_MODEL, &design, "design.ifc").ok());
+  v1::SubmitJobRequest bim;  // no bim_update handler in this build yet
+  bim.set_type(v1::JOB_TYPE_BIM_UPDATE);
+  bim.add_inputs()->set_dataset_id(cloud);
+  bim.mutable_params()->mutable_bim_update()->mutable_design()->set_dataset_id(design.dataset().id());
+  const v1::Job job = Submit(bim);
   v1::SubmitJobRequest after = Preprocess(cloud);
   after.clear_inputs();
   auto* ref = after.add_inputs()->mutable_artifact();
   ref->set_job_id(job.id());
-  ref->set_artifact_name("segments.ply");
+  ref->set_artifact_name("updated.ifc");
   grpc::Status st;
   const v1::Job dependant = Submit(after, &st);
   const v1::Job failed = WaitFinal(job.id());
   ASSERT_EQ(failed.state(), v1::JOB_STATE_FAILED);
-  EXPECT_NE(failed.error().reason().find("'segment' has no handler"), std::string::npos) << failed.error().reason();
+  EXPECT_NE(failed.error().reason().find("'bim_update' has no handler"), std::string::npos) << failed.error().reason();
   if (st.ok()) {  // submitted before the first one failed: it fails with the reason
     const v1::Job chained = WaitFinal(dependant.id());
     EXPECT_EQ(chained.state(), v1::JOB_STATE_FAILED);
