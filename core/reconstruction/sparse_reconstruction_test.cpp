@@ -91,6 +91,29 @@ TEST(SparseReconstructionTest, RealPhotosRegisterAndGetAScale) {
   EXPECT_EQ(result->alignment_inliers, 3u);
 }
 
+TEST(SparseReconstructionTest, CancellingStopsColmapInTheStageItIsIn) {
+  ASBUILT_REQUIRE_REAL_DATA(first, "opensfm-berlin-images/images/01.jpg");
+  std::vector<std::filesystem::path> files;
+  for (const char* name : {"01.jpg", "02.jpg", "03.jpg"}) files.push_back(first.parent_path() / name);
+  auto tags = ReadGeotags(files, {});
+  ASSERT_TRUE(tags.ok());
+  TempDir dir;
+  SparseOptions options;
+  options.colmap.threads = 1;
+  options.colmap.max_image_size = 640;
+  // Refused at the matcher's first poll (keep_running is asked before any
+  // output is read), so the matcher is stopped however fast it would be.
+  Progress cancel_in_matching([](std::string_view stage, double) { return stage != "matching"; },
+                              std::chrono::milliseconds(0));
+  auto result = ReconstructSparse(*tags, dir.path() / "ws", options, cancel_in_matching);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().code, ErrorCode::kCancelled);
+  EXPECT_EQ(result.error().message, "cancelled during matching");
+  // The extraction finished; the matcher's log exists but it never finished.
+  const std::string log = asbuilt::testing::ReadFile((dir.path() / "ws/logs/exhaustive_matcher.log").string());
+  EXPECT_EQ(log.find("Elapsed time"), std::string::npos) << log;
+}
+
 TEST(SparseReconstructionTest, RealPhotosWithoutGpsHaveAnUnknownScale) {
   ASBUILT_REQUIRE_REAL_DATA(first, "opensfm-berlin-images/images/01.jpg");
   std::vector<std::filesystem::path> files;
