@@ -130,7 +130,9 @@ std::optional<std::string> PreferSiteStandard(std::vector<FittedPipe>& pipes, co
   std::map<std::string, int> votes;
   for (const FittedPipe& pipe : pipes)
     if (pipe.has_fit && pipe.verdict.confident && pipe.snap.snapped()) ++votes[pipe.snap.size->standard];
-  if (votes.size() < 2) return std::nullopt;
+  // One standard among the confident pipes is still the site's: a flagged
+  // pipe (seen over a narrow arc) that snapped to the other one moves too.
+  if (votes.empty()) return std::nullopt;
   const auto best = std::max_element(votes.begin(), votes.end(),
                                      [](const auto& a, const auto& b) { return a.second < b.second; });
   SnapOptions site = snap;
