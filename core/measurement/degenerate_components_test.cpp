@@ -64,7 +64,9 @@ TEST(DegenerateComponents, BoxWithAMissingFaceIsAPartialTreeWithoutInventedCorne
   ASSERT_TRUE(m->tree.partial());
   EXPECT_NE(m->tree.partial_reasons()[0].find("open"), std::string::npos);
   for (const auto& d : m->dimensions) {
-    if (d.kind == DimensionKind::kEdgeLength && d.open) EXPECT_TRUE(d.line.has_value());
+    if (d.kind == DimensionKind::kEdgeLength && d.open) {
+      EXPECT_TRUE(d.line.has_value());
+    }
   }
 }
 
