@@ -71,7 +71,8 @@ std::array<View, 3> LayoutViews(const MeasurementTree& tree, const Axes& a) {
   for (int i = 0; i < 3; ++i) Extent(tree, dirs[i], lo[i], hi[i]);
   const double L = std::max(hi[0] - lo[0], 1e-3), W = std::max(hi[1] - lo[1], 1e-3), H = std::max(hi[2] - lo[2], 1e-3);
   const double gap = 90.0;
-  const double avail_w = kWidth - 2 * kMargin - gap, avail_h = kHeight - 2 * kMargin - kTitleHeight - 2 * gap;
+  // Room for the 30 pt indent and the labels right of the end view.
+  const double avail_w = kWidth - 2 * kMargin - gap - 90.0, avail_h = kHeight - 2 * kMargin - kTitleHeight - 2 * gap;
   const double scale = std::min(avail_w / (L + W), avail_h / (W + H));
   const double left = kMargin + 30.0, top = kMargin + 40.0;
   views[0].x0 = left, views[0].y0 = top, views[0].w = L * scale, views[0].h = W * scale;
@@ -115,8 +116,23 @@ std::string Millimetres(double metres) {
   return buf;
 }
 
+// Edges that coincide in a view (the two top edges of a stem in the
+// elevation) would print their labels on top of each other: an equal label
+// close to one already placed is left out, a different one moves down.
+bool PlaceLabel(std::vector<std::pair<Eigen::Vector2d, std::string>>& placed, Eigen::Vector2d& at,
+                const std::string& text) {
+  for (const auto& [p, t] : placed) {
+    if ((p - at).norm() > 14.0) continue;
+    if (t == text) return false;
+    at.y() += 15.0;
+  }
+  placed.emplace_back(at, text);
+  return true;
+}
+
 void DrawEdges(cairo_t* cr, const MeasurementTree& tree, const std::vector<Dimension>& dims,
                const std::array<View, 3>& views) {
+  std::vector<std::pair<Eigen::Vector2d, std::string>> placed;
   for (size_t k = 0; k < tree.edges().size(); ++k) {
     const EdgeNode& e = tree.edges()[k];
     const LineNode* line = tree.FindLine(e.line);
@@ -133,13 +149,15 @@ void DrawEdges(cairo_t* cr, const MeasurementTree& tree, const std::vector<Dimen
     }
     cairo_set_dash(cr, nullptr, 0, 0);
     const int best = BestView(views, e);
-    const Eigen::Vector2d mid = views[best].Page(0.5 * (e.start + e.end));
+    Eigen::Vector2d mid = views[best].Page(0.5 * (e.start + e.end));
     double length = e.length();
     for (const auto& d : dims) {
       if (d.edge == k) length = d.value;
     }
+    const std::string label = (e.open() ? ">=" : "") + Millimetres(length);
+    if (!PlaceLabel(placed, mid, label)) continue;
     cairo_set_source_rgb(cr, 0.75, 0.0, 0.0);
-    DrawText(cr, mid.x() + 4, mid.y() - 4, (e.open() ? ">=" : "") + Millimetres(length), 13.0);
+    DrawText(cr, mid.x() + 4, mid.y() - 4, label, 13.0);
   }
 }
 
