@@ -90,7 +90,6 @@ TEST(ComponentMeasurement, PaperBentCapEdgeLengthsWithin3mmMae) {
 
 TEST(ComponentMeasurement, SameInputSameResultAndAnySeedOnTheCap) {
   const SampledCap& s = PaperCap();
-  const Vector3d side_click(s.cap->bounds.min.x() + 5.0, s.cap->bounds.min.y(), s.truth.origin.z() + 0.3);
   // Any point of the cap cloud works as a click; take one on the far end.
   Vector3d end_click = Vector3d::Zero();
   for (size_t i = s.cloud.size(); i-- > 0;) {
@@ -108,7 +107,6 @@ TEST(ComponentMeasurement, SameInputSameResultAndAnySeedOnTheCap) {
       EXPECT_EQ(again->dimensions[d].value, Measured().dimensions[d].value);
     }
   }
-  (void)side_click;
 }
 
 }  // namespace
