@@ -4,7 +4,8 @@
 # in-process server; main/ is the thin executable.
 asbuilt_module(client_cli
   DEPS asbuilt::proto asbuilt::common asbuilt::server_storage
-  PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog
+  TEST_DEPS asbuilt::image)
 
 add_subdirectory(run)
 

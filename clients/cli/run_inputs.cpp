@@ -53,7 +53,9 @@ grpc::Status ParseRunInput(std::string_view text, RunInput* input) {
     }
   }
   input->file = std::string(text);
-  input->kind = KindFromExtension(input->file);
+  std::error_code ec;
+  // A folder is a set of photos (packed into a tar archive for the upload).
+  input->kind = std::filesystem::is_directory(input->file, ec) ? v1::DATASET_KIND_IMAGE_SET : KindFromExtension(input->file);
   if (input->kind == v1::DATASET_KIND_UNSPECIFIED) {
     return Invalid(fmt::format("--in '{}': cannot tell the dataset kind from the name; write it as KIND:FILE with "
                                "KIND one of {}",

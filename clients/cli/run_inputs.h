@@ -1,7 +1,7 @@
 // Which dataset kind each `asbuilt run --in FILE` is, and where in the job
 // it goes: "kind:FILE" says it explicitly; otherwise the extension and the
 // job type decide (.ply/.las/.pcd/.xyz/.txt/.csv: point cloud; .tar/.tgz/
-// .tar.gz/.zip: image set; .ifc: design model; --catalog FILE: pipe
+// .tar.gz/.zip or a folder (of JPEGs): image set; .ifc: design model; --catalog FILE: pipe
 // catalog). The job's primary input is the one of its primary kind
 // (reconstruct: the image set, every other type: the point cloud); a design
 // model or pipe catalog goes to the JobInput field of the parameters that

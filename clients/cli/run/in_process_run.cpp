@@ -1,5 +1,7 @@
 #include "clients/cli/run/in_process_run.h"
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
@@ -13,6 +15,7 @@
 #include "clients/cli/dataset_upload.h"
 #include "clients/cli/job_calls.h"
 #include "clients/cli/job_watch.h"
+#include "clients/cli/image_folder_tar.h"
 #include "clients/cli/resume_file.h"
 #include "server/app/service_stack.h"
 
@@ -76,6 +79,25 @@ grpc::Status UploadAndBuildRequest(ClientConnection& connection, const InProcess
     UploadOptions upload;
     upload.file = input.file;
     upload.kind = input.kind;
+    // A folder of photos goes up as the tar archive an image set is.
+    std::filesystem::path packed;
+    std::error_code ec;
+    if (std::filesystem::is_directory(input.file, ec)) {
+      packed = std::filesystem::temp_directory_path() /
+               ("asbuilt-photos-" + std::to_string(::getpid()) + "-" + std::to_string(result->inputs.size()) + ".tar");
+      size_t images = 0;
+      if (grpc::Status status = PackImageFolder(input.file, packed, &images); !status.ok()) return status;
+      upload.file = packed;
+      upload.name = input.file.filename().empty() ? input.file.parent_path().filename().string() + ".tar"
+                                                  : input.file.filename().string() + ".tar";
+    }
+    struct RemovePacked {
+      std::filesystem::path path;
+      ~RemovePacked() {
+        std::error_code ignored;
+        if (!path.empty()) std::filesystem::remove(path, ignored);
+      }
+    } remove_packed{packed};
     upload.progress = options.progress;
     UploadOutcome outcome;
     if (grpc::Status status = UploadDatasetFile(connection, no_resume, upload, &outcome); !status.ok()) return status;
