@@ -2,7 +2,7 @@
 // it goes: "kind:FILE" says it explicitly; otherwise the extension and the
 // job type decide (.ply/.las/.pcd/.xyz/.txt/.csv: point cloud; .tar/.tgz/
 // .tar.gz/.zip or a folder (of JPEGs): image set; .ifc: design model; --catalog FILE: pipe
-// catalog). The job's primary input is the one of its primary kind
+// catalog; --design FILE: design model). The job's primary input is the one of its primary kind
 // (reconstruct: the image set, every other type: the point cloud); a design
 // model or pipe catalog goes to the JobInput field of the parameters that
 // takes it (design, site_catalog).

@@ -21,6 +21,7 @@ struct RunFlags {
   std::string type;
   std::vector<std::string> inputs;
   std::string catalog;
+  std::string design;
   std::string out_dir;
   std::string data_dir;
   bool keep_data = false;
@@ -64,6 +65,7 @@ grpc::Status BuildOptions(const GlobalOptions& global, const RunFlags& flags, In
     options->inputs.push_back(input);
   }
   if (!flags.catalog.empty()) options->inputs.push_back({flags.catalog, v1::DATASET_KIND_PIPE_CATALOG});
+  if (!flags.design.empty()) options->inputs.push_back({flags.design, v1::DATASET_KIND_DESIGN_MODEL});
   options->params = flags.params;
   options->out_dir = flags.out_dir;
   options->data_dir = flags.data_dir;
@@ -99,6 +101,8 @@ void AddRunCommand(CLI::App& app, CommandContext& context) {
   command->add_option("type", flags->type, "job type")->required()->check(CLI::IsMember(JobTypeNames()));
   command->add_option("--in", flags->inputs, "input file, its kind guessed from the name, or KIND:FILE")->required();
   command->add_option("--catalog", flags->catalog, "a pipe catalog (CSV/JSON) for fit_pipes");
+  command->add_option("--design", flags->design,
+                      "a design model: nominal dimensions (JSON) for measure, the IFC model for bim_update");
   command->add_option("--out,-o", flags->out_dir, "folder for the artifacts (created when missing)")->required();
   AddJobParamsOptions(*command, flags->params);
   command->add_option("--data-dir", flags->data_dir, "keep the store in this folder (default: a temporary one)");
