@@ -26,6 +26,7 @@
 #include <span>
 #include <string>
 
+#include "core/bim/ifc4_text_builder.h"  // IfcProjectInfo
 #include "core/common/error.h"
 
 namespace asbuilt::bim {
@@ -45,25 +46,6 @@ struct IfcPipe {
   double rms_m = std::numeric_limits<double>::quiet_NaN();
   double max_deviation_m = std::numeric_limits<double>::quiet_NaN();
   int64_t inliers = -1;
-};
-
-struct IfcProjectInfo {
-  std::string project_name = "AsBuilt pipes";
-  std::string site_name = "Site";
-  std::string building_name = "Building";
-  std::string storey_name = "As-built";
-  // Placements are written relative to this point (global, metres).
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  // "EPSG:32633" (or any CRS name): written as IfcProjectedCRS +
-  // IfcMapConversion; empty: the origin becomes the site placement.
-  std::string crs;
-  // Seeds every GlobalId (use something stable per dataset/job, not a time):
-  // the same key and pipes give byte-identical files.
-  std::string guid_key = "asbuilt";
-  // FILE_NAME time stamp, ISO 8601; empty writes 1970-01-01T00:00:00 so the
-  // file stays deterministic.
-  std::string timestamp;
-  std::string file_name = "pipes.ifc";  // FILE_NAME name field
 };
 
 // Errors: kInvalidArgument for no pipes, a non-finite start, a zero or
