@@ -1,0 +1,291 @@
+#include "core/bim_update/component_matching.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "core/bim_update/run_axis.h"
+
+namespace asbuilt::bim {
+namespace {
+
+bool IsSegment(DesignKind k) { return k == DesignKind::kPipeSegment || k == DesignKind::kDuctSegment; }
+
+// Relative mismatch of two sections of the same shape; +inf when the shapes differ.
+double SectionMismatch(const DesignSection& a, const DesignSection& b) {
+  if (a.shape != b.shape || a.shape == SectionShape::kUnknown) {
+    // A section the file did not state matches any size.
+    return (a.shape == SectionShape::kUnknown || b.shape == SectionShape::kUnknown)
+               ? 0.0
+               : std::numeric_limits<double>::infinity();
+  }
+  if (a.shape == SectionShape::kRound) return std::abs(a.radius - b.radius) / std::max(b.radius, 1e-6);
+  // Rectangles: the scan does not know which side the file calls width.
+  auto rel = [](double x, double y) { return std::abs(x - y) / std::max(y, 1e-6); };
+  const double same = std::max(rel(a.width, b.width), rel(a.height, b.height));
+  const double swapped = std::max(rel(a.width, b.height), rel(a.height, b.width));
+  return std::min(same, swapped);
+}
+
+double LineDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& p, const Eigen::Vector3d& u) {
+  const Eigen::Vector3d d = x - p;
+  return (d - d.dot(u) * u).norm();
+}
+
+// Geometric affinity in [0, 1] of a scanned segment to a design segment.
+double SegmentAffinity(const AsBuiltSegment& s, const DesignComponent& d, const MatchOptions& o) {
+  const bool pipe_s = s.kind == DesignKind::kPipeSegment;
+  const bool pipe_d = d.kind == DesignKind::kPipeSegment;
+  if (pipe_s != pipe_d) return 0.0;
+  const double mismatch = SectionMismatch(s.section, d.section);
+  if (!(mismatch <= o.size_tolerance)) return 0.0;
+  const Eigen::Vector3d dd = d.end - d.start;
+  const double len_d = dd.norm();
+  const Eigen::Vector3d ds = s.end - s.start;
+  const double len_s = ds.norm();
+  if (len_d <= 0 || len_s <= 0) return 0.0;
+  const Eigen::Vector3d u = dd / len_d;
+  const double cos_angle = std::abs(ds.dot(u)) / len_s;
+  if (cos_angle < std::cos(o.max_angle_deg * std::numbers::pi / 180.0)) return 0.0;
+  const double lateral = std::max(LineDistance(s.start, d.start, u), LineDistance(s.end, d.start, u));
+  if (lateral > o.max_distance) return 0.0;
+  double t0 = (s.start - d.start).dot(u), t1 = (s.end - d.start).dot(u);
+  if (t0 > t1) std::swap(t0, t1);
+  const double overlap = std::min(t1, len_d) - std::max(t0, 0.0);
+  const double overlap_ratio = overlap / std::min(len_s, len_d);
+  if (overlap_ratio < 0.25) return 0.0;
+  const double size_score = 1.0 - 0.5 * mismatch / o.size_tolerance;
+  const double lateral_score = 1.0 - lateral / o.max_distance;
+  return size_score * lateral_score * std::min(1.0, overlap_ratio);
+}
+
+// Scanned segments joined to each scanned segment: through a fitting, or
+// end to end within a gap a fitting would fill (fittings the scan missed).
+std::vector<std::vector<int>> AsBuiltNeighbours(const AsBuiltModel& m) {
+  const size_t n = m.segments.size();
+  std::vector<std::vector<int>> out(n);
+  auto link = [&](int a, int b) {
+    if (a == b) return;
+    auto& la = out[static_cast<size_t>(a)];
+    if (std::find(la.begin(), la.end(), b) == la.end()) la.push_back(b);
+  };
+  for (const AsBuiltFitting& f : m.fittings)
+    for (int a : f.segments)
+      for (int b : f.segments) link(a, b);
+  for (size_t i = 0; i < n; ++i) {
+    const AsBuiltSegment& a = m.segments[i];
+    const double ra = std::max({a.section.radius, 0.5 * a.section.width, 0.5 * a.section.height});
+    for (size_t j = i + 1; j < n; ++j) {
+      const AsBuiltSegment& b = m.segments[j];
+      const double rb = std::max({b.section.radius, 0.5 * b.section.width, 0.5 * b.section.height});
+      const double gap = 3.0 * (ra + rb) + 0.1;
+      bool near = false;
+      for (const Eigen::Vector3d& ea : {a.start, a.end})
+        for (const Eigen::Vector3d& eb : {b.start, b.end}) near = near || (ea - eb).norm() <= gap;
+      if (near) {
+        link(static_cast<int>(i), static_cast<int>(j));
+        link(static_cast<int>(j), static_cast<int>(i));
+      }
+    }
+  }
+  return out;
+}
+
+// Design segments within two hops of each design segment (through one fitting or directly).
+std::vector<std::vector<int>> DesignSegmentNeighbours(const DesignModel& design,
+                                                      const std::vector<std::vector<int>>& adj) {
+  std::vector<std::vector<int>> out(design.components.size());
+  for (size_t i = 0; i < design.components.size(); ++i) {
+    if (!IsSegment(design.components[i].kind)) continue;
+    auto add = [&](int j) {
+      if (j != static_cast<int>(i) && IsSegment(design.components[static_cast<size_t>(j)].kind) &&
+          std::find(out[i].begin(), out[i].end(), j) == out[i].end())
+        out[i].push_back(j);
+    };
+    for (int j : adj[i]) {
+      add(j);
+      if (!IsSegment(design.components[static_cast<size_t>(j)].kind))
+        for (int k : adj[static_cast<size_t>(j)]) add(k);
+    }
+  }
+  return out;
+}
+
+struct Pair {
+  int scanned;
+  int designed;
+  double score;
+};
+
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+Status CheckInputs(const DesignModel& design, const AsBuiltModel& as_built, const MatchOptions& o) {
+  if (!(o.max_distance > 0 && o.max_distance <= 100))
+    return Error{ErrorCode::kInvalidArgument, "match max_distance must be in (0, 100] m"};
+  if (!(o.size_tolerance > 0 && o.size_tolerance <= 1))
+    return Error{ErrorCode::kInvalidArgument, "match size_tolerance must be in (0, 1]"};
+  if (!(o.max_angle_deg > 0 && o.max_angle_deg < 90))
+    return Error{ErrorCode::kInvalidArgument, "match max_angle_deg must be in (0, 90)"};
+  for (const DesignComponent& c : design.components)
+    if (!Finite(c.start) || !Finite(c.end)) {
+      std::string message = "design component ";
+      message += c.guid;
+      message += " has non-finite geometry";
+      return Error{ErrorCode::kInvalidData, message};
+    }
+  for (const AsBuiltSegment& s : as_built.segments)
+    if (!Finite(s.start) || !Finite(s.end))
+      return Error{ErrorCode::kInvalidData, "a scanned segment has non-finite end points"};
+  const int n_segments = static_cast<int>(as_built.segments.size());
+  for (const AsBuiltFitting& f : as_built.fittings)
+    for (int s : f.segments)
+      if (s < 0 || s >= n_segments)
+        return Error{ErrorCode::kInvalidData, "a scanned fitting joins a segment that does not exist"};
+  const int n_design = static_cast<int>(design.components.size());
+  for (const DesignConnection& c : design.connections)
+    if (c.a < 0 || c.b < 0 || c.a >= n_design || c.b >= n_design)
+      return Error{ErrorCode::kInvalidData, "a design connection names a component that does not exist"};
+  return {};
+}
+
+// A further scanned piece may join a design segment that already has
+// pieces when it continues them: on their line and not overlapping them.
+bool ContinuesPieces(const AsBuiltModel& m, const std::vector<int>& pieces, int candidate,
+                     const DesignComponent& d) {
+  const RunAxis axis = FitRunAxis(m.segments, pieces, d.end - d.start);
+  const AsBuiltSegment& s = m.segments[static_cast<size_t>(candidate)];
+  const double r = std::max({s.section.radius, 0.5 * s.section.width, 0.5 * s.section.height});
+  const double tolerance = std::max(0.02, 0.25 * r);
+  if (LineDistance(s.start, axis.point, axis.direction) > tolerance ||
+      LineDistance(s.end, axis.point, axis.direction) > tolerance)
+    return false;
+  double t0 = axis.Param(s.start), t1 = axis.Param(s.end);
+  if (t0 > t1) std::swap(t0, t1);
+  const double overlap = std::min(t1, axis.t_max) - std::max(t0, axis.t_min);
+  return overlap < 0.2 * (t1 - t0);
+}
+
+void MatchSegments(const DesignModel& design, const AsBuiltModel& m, const MatchOptions& o,
+                   const std::vector<std::vector<int>>& adjacency, MatchResult* out) {
+  const size_t ns = m.segments.size(), nd = design.components.size();
+  std::vector<std::vector<double>> affinity(ns, std::vector<double>(nd, 0.0));
+  for (size_t s = 0; s < ns; ++s)
+    for (size_t d = 0; d < nd; ++d)
+      if (IsSegment(design.components[d].kind))
+        affinity[s][d] = SegmentAffinity(m.segments[s], design.components[d], o);
+  // Topology: how well the scanned neighbours find partners among the
+  // design neighbours. Parallel pipes of one size a few centimetres apart
+  // score alike on geometry; their neighbours tell them apart.
+  const auto scanned_nb = AsBuiltNeighbours(m);
+  const auto design_nb = DesignSegmentNeighbours(design, adjacency);
+  std::vector<Pair> pairs;
+  for (size_t s = 0; s < ns; ++s) {
+    for (size_t d = 0; d < nd; ++d) {
+      if (affinity[s][d] <= 0) continue;
+      double support = 0.5;
+      if (!scanned_nb[s].empty()) {
+        double sum = 0.0;
+        for (int s2 : scanned_nb[s]) {
+          double best = 0.0;
+          for (int d2 : design_nb[d]) best = std::max(best, affinity[static_cast<size_t>(s2)][static_cast<size_t>(d2)]);
+          sum += best;
+        }
+        support = sum / static_cast<double>(scanned_nb[s].size());
+      }
+      pairs.push_back({static_cast<int>(s), static_cast<int>(d), affinity[s][d] * (0.5 + 0.5 * support)});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.score > b.score; });
+  for (const Pair& p : pairs) {
+    if (out->design_of_segment[static_cast<size_t>(p.scanned)] >= 0) continue;
+    ComponentMatch& cm = out->design[static_cast<size_t>(p.designed)];
+    if (!cm.segments.empty() &&
+        !ContinuesPieces(m, cm.segments, p.scanned, design.components[static_cast<size_t>(p.designed)]))
+      continue;
+    cm.segments.push_back(p.scanned);
+    cm.confidence = std::max(cm.confidence, p.score);
+    out->design_of_segment[static_cast<size_t>(p.scanned)] = p.designed;
+  }
+}
+
+void MatchFittings(const DesignModel& design, const AsBuiltModel& m, const MatchOptions& o,
+                   const std::vector<std::vector<int>>& adjacency, MatchResult* out) {
+  std::vector<Pair> pairs;
+  for (size_t g = 0; g < m.fittings.size(); ++g) {
+    const AsBuiltFitting& f = m.fittings[g];
+    for (size_t d = 0; d < design.components.size(); ++d) {
+      const DesignComponent& c = design.components[d];
+      if (IsSegment(c.kind)) continue;
+      if (f.kind != c.fitting && f.kind != FittingKind::kOther && c.fitting != FittingKind::kOther) continue;
+      const double distance = (f.centre - c.start).norm();
+      if (distance > o.max_distance) continue;
+      int shared = 0;
+      for (int s : f.segments) {
+        const int ds = out->design_of_segment[static_cast<size_t>(s)];
+        if (ds >= 0 && std::find(adjacency[d].begin(), adjacency[d].end(), ds) != adjacency[d].end()) ++shared;
+      }
+      const double kind_score = f.kind == c.fitting ? 1.0 : 0.5;
+      const double score = kind_score * (1.0 - distance / o.max_distance) * (1.0 + shared);
+      pairs.push_back({static_cast<int>(g), static_cast<int>(d), score});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.score > b.score; });
+  for (const Pair& p : pairs) {
+    ComponentMatch& cm = out->design[static_cast<size_t>(p.designed)];
+    if (out->design_of_fitting[static_cast<size_t>(p.scanned)] >= 0 || cm.fitting >= 0) continue;
+    cm.fitting = p.scanned;
+    cm.confidence = std::min(1.0, p.score) * std::max(0.1, m.fittings[static_cast<size_t>(p.scanned)].confidence);
+    out->design_of_fitting[static_cast<size_t>(p.scanned)] = p.designed;
+  }
+  // Fittings the scan did not show: present when at least two of their
+  // neighbouring design segments were found (a fitting between two
+  // installed pipes is installed), placed later from those pipes' axes.
+  for (size_t d = 0; d < design.components.size(); ++d) {
+    ComponentMatch& cm = out->design[d];
+    if (IsSegment(design.components[d].kind) || cm.fitting >= 0) continue;
+    int found = 0;
+    double confidence = 0.0;
+    for (int nb : adjacency[d]) {
+      const ComponentMatch& n = out->design[static_cast<size_t>(nb)];
+      if (!n.segments.empty()) {
+        ++found;
+        confidence += n.confidence;
+      }
+    }
+    if (found >= 2) {
+      cm.inferred = true;
+      cm.confidence = 0.8 * confidence / found;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> DesignNeighbours(const DesignModel& design) {
+  std::vector<std::vector<int>> adj(design.components.size());
+  for (const DesignConnection& c : design.connections) {
+    if (c.a == c.b) continue;
+    auto& la = adj[static_cast<size_t>(c.a)];
+    auto& lb = adj[static_cast<size_t>(c.b)];
+    if (std::find(la.begin(), la.end(), c.b) == la.end()) la.push_back(c.b);
+    if (std::find(lb.begin(), lb.end(), c.a) == lb.end()) lb.push_back(c.a);
+  }
+  return adj;
+}
+
+Result<MatchResult> MatchToDesign(const DesignModel& design, const AsBuiltModel& as_built,
+                                  const MatchOptions& options) {
+  if (Status s = CheckInputs(design, as_built, options); !s.ok()) return s.error();
+  MatchResult out;
+  out.design.resize(design.components.size());
+  out.design_of_segment.assign(as_built.segments.size(), -1);
+  out.design_of_fitting.assign(as_built.fittings.size(), -1);
+  const auto adjacency = DesignNeighbours(design);
+  MatchSegments(design, as_built, options, adjacency, &out);
+  MatchFittings(design, as_built, options, adjacency, &out);
+  return out;
+}
+
+}  // namespace asbuilt::bim
