@@ -1,0 +1,229 @@
+#include "core/bim_scan/duct_pieces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/segmentation/plane_fit.h"
+
+namespace asbuilt::bim_scan {
+
+namespace {
+
+using Eigen::Vector3d;
+
+struct Face {
+  PlaneFit plane;
+  const std::vector<uint32_t>* points = nullptr;
+  bool horizontal = false;
+  Vector3d axis = Vector3d::Zero();  // vertical faces: horizontal in-plane direction
+  double t0 = 0.0, t1 = 0.0;         // extent along axis (from the origin)
+  double z0 = 0.0, z1 = 0.0;         // vertical extent (robust)
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+std::vector<Face> PlanarFaces(const PointCloud& cloud, const CloudScale& scale,
+                              const std::vector<std::vector<uint32_t>>& regions) {
+  const double max_rms = std::max(2.0 * scale.noise, 0.002);
+  std::vector<Face> faces;
+  for (const auto& r : regions) {
+    if (r.size() < 30) continue;
+    auto fit = FitPlaneLeastSquares(cloud.positions(), r);
+    if (!fit.ok() || fit->rms > max_rms) continue;
+    Face f;
+    f.plane = *fit;
+    f.points = &r;
+    const double nz = std::abs(f.plane.normal.z());
+    if (nz > 0.97) {
+      f.horizontal = true;
+    } else if (nz < 0.05) {
+      f.axis = Vector3d::UnitZ().cross(f.plane.normal).normalized();
+      std::vector<double> t, z;
+      t.reserve(r.size());
+      z.reserve(r.size());
+      for (const uint32_t i : r) {
+        const Vector3d p = cloud.positions()[i].cast<double>();
+        t.push_back(f.axis.dot(p));
+        z.push_back(p.z());
+      }
+      f.t0 = Quantile(t, 0.002);
+      f.t1 = Quantile(t, 0.998);
+      f.z0 = Quantile(z, 0.005);
+      f.z1 = Quantile(z, 0.995);
+    } else {
+      continue;
+    }
+    faces.push_back(std::move(f));
+  }
+  return faces;
+}
+
+// Across-offsets (along the side's normal) of the bottom points beside a
+// vertical face, within the middle of its extent.
+std::vector<double> BottomOffsets(const PointCloud& cloud, const Face& side, const std::vector<Face>& faces,
+                                  double* bottom_z) {
+  std::vector<double> c;
+  double zsum = 0.0;
+  size_t zn = 0;
+  const double margin = 0.1 * (side.t1 - side.t0);
+  for (const Face& h : faces) {
+    if (!h.horizontal || std::abs(h.plane.centroid.z() - side.z0) > 0.03) continue;
+    for (const uint32_t i : *h.points) {
+      const Vector3d p = cloud.positions()[i].cast<double>();
+      const double t = side.axis.dot(p);
+      if (t < side.t0 + margin || t > side.t1 - margin) continue;
+      c.push_back(side.plane.Distance(p));
+      zsum += p.z();
+      ++zn;
+    }
+  }
+  if (zn > 0) *bottom_z = zsum / static_cast<double>(zn);
+  return c;
+}
+
+// The contiguous occupied extent of |offsets| on the side holding most of
+// them, starting at the face; sign is +1 / -1 for the side.
+double ContiguousWidth(const std::vector<double>& offsets, double bin, double max_side, int* sign) {
+  size_t positive = 0;
+  for (const double c : offsets) positive += c > 0.0 ? 1 : 0;
+  *sign = 2 * positive >= offsets.size() ? 1 : -1;
+  const int bins = static_cast<int>(std::ceil(max_side / bin)) + 1;
+  std::vector<int> hist(static_cast<size_t>(bins), 0);
+  for (const double c : offsets) {
+    const double a = c * *sign;
+    if (a < 0.0 || a >= max_side) continue;
+    ++hist[static_cast<size_t>(a / bin)];
+  }
+  int last = -1, empty_run = 0;
+  const int max_gap = std::max(2, static_cast<int>(std::ceil(0.03 / bin)));
+  for (int b = 0; b < bins; ++b) {
+    if (hist[static_cast<size_t>(b)] > 0) {
+      last = b;
+      empty_run = 0;
+    } else if (++empty_run > max_gap) {
+      break;
+    }
+  }
+  return last < 0 ? 0.0 : (last + 1) * bin;
+}
+
+// A vertical face at the given offset (within tolerance) on the duct's side.
+const Face* PartnerOf(const Face& side, int sign, double width, const std::vector<Face>& faces) {
+  const Face* best = nullptr;
+  double best_overlap = 0.0;
+  for (const Face& g : faces) {
+    if (g.horizontal || &g == &side || std::abs(g.plane.normal.dot(side.plane.normal)) < 0.995) continue;
+    const double offset = side.plane.Distance(g.plane.centroid) * sign;
+    if (std::abs(offset - width) > std::max(0.04, 0.15 * width)) continue;
+    const double ga = std::min(g.t0 * g.axis.dot(side.axis), g.t1 * g.axis.dot(side.axis));
+    const double gb = std::max(g.t0 * g.axis.dot(side.axis), g.t1 * g.axis.dot(side.axis));
+    const double overlap = std::min(gb, side.t1) - std::max(ga, side.t0);
+    if (overlap > best_overlap) {
+      best_overlap = overlap;
+      best = &g;
+    }
+  }
+  return best;
+}
+
+std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudScale& scale, const Face& side,
+                                           const std::vector<Face>& faces, const DuctSearch& search) {
+  if (side.t1 - side.t0 < 0.15 || side.z1 - side.z0 < 0.5 * search.min_side_m) return std::nullopt;
+  double bottom_z = side.z0;
+  const std::vector<double> offsets = BottomOffsets(cloud, side, faces, &bottom_z);
+  if (offsets.size() < 30) return std::nullopt;
+  int sign = 1;
+  const double bin = std::max(0.01, 1.5 * scale.spacing);
+  double width = ContiguousWidth(offsets, bin, search.max_side_m, &sign);
+  if (width < search.min_side_m) return std::nullopt;
+  double top = side.z1;
+  double t0 = side.t0, t1 = side.t1;
+  int sides = 1;
+  double rms = side.plane.rms;
+  if (const Face* g = PartnerOf(side, sign, width, faces)) {
+    width = std::abs(side.plane.Distance(g->plane.centroid));
+    top = std::max(top, g->z1);
+    sides = 2;
+    rms = 0.5 * (rms + g->plane.rms);
+  }
+  const double height = top - bottom_z;
+  if (height < search.min_side_m || height > search.max_side_m) return std::nullopt;
+  StraightPiece p;
+  p.kind = bim::DesignKind::kDuctSegment;
+  p.direction = side.axis;
+  p.width_axis = side.plane.normal * sign;
+  const Vector3d on_face = side.plane.centroid - side.axis * side.axis.dot(side.plane.centroid);
+  p.point = on_face + p.width_axis * (0.5 * width);
+  p.point.z() = 0.5 * (bottom_z + top);
+  p.width = width;
+  p.height = height;
+  p.t0 = t0 - p.direction.dot(p.point);
+  p.t1 = t1 - p.direction.dot(p.point);
+  p.rms = rms;
+  p.coverage = (1.0 + sides) / 3.0;
+  return p;
+}
+
+// Same duct: parallel, the same centre line and section, extents not far apart.
+bool SameDuct(const StraightPiece& a, const StraightPiece& b) {
+  if (std::abs(a.direction.dot(b.direction)) < 0.999) return false;
+  const Vector3d d = b.point - a.point;
+  if ((d - d.dot(a.direction) * a.direction).norm() > 0.03) return false;
+  const double tol = std::max(0.03, 0.1 * std::max(a.width, b.width));
+  if (std::abs(a.width - b.width) > tol || std::abs(a.height - b.height) > tol) return false;
+  const double s = a.direction.dot(b.direction) > 0 ? 1.0 : -1.0;
+  const double shift = a.Param(b.point);
+  const double b0 = shift + s * (s > 0 ? b.t0 : b.t1), b1 = shift + s * (s > 0 ? b.t1 : b.t0);
+  return b0 < a.t1 + 1.5 && b1 > a.t0 - 1.5;
+}
+
+void Absorb(StraightPiece& a, const StraightPiece& b) {
+  const double s = a.direction.dot(b.direction) > 0 ? 1.0 : -1.0;
+  const double shift = a.Param(b.point);
+  const double b0 = shift + s * (s > 0 ? b.t0 : b.t1), b1 = shift + s * (s > 0 ? b.t1 : b.t0);
+  a.t0 = std::min(a.t0, b0);
+  a.t1 = std::max(a.t1, b1);
+  if (b.coverage > a.coverage) {  // the better-seen one (both sides) has the better section
+    const Vector3d keep = a.point;
+    a.width = b.width;
+    a.height = b.height;
+    a.width_axis = b.width_axis;
+    a.point = b.point - (b.point - keep).dot(a.direction) * a.direction;
+    a.coverage = b.coverage;
+    a.rms = b.rms;
+  }
+}
+
+}  // namespace
+
+std::vector<StraightPiece> DetectDuctPieces(const PointCloud& instance, const CloudScale& scale,
+                                            const std::vector<std::vector<uint32_t>>& regions,
+                                            const DuctSearch& search) {
+  const std::vector<Face> faces = PlanarFaces(instance, scale, regions);
+  std::vector<StraightPiece> raw;
+  for (const Face& f : faces) {
+    if (f.horizontal) continue;
+    if (auto p = PieceFromSide(instance, scale, f, faces, search)) raw.push_back(*p);
+  }
+  std::vector<StraightPiece> merged;
+  for (const StraightPiece& p : raw) {
+    bool absorbed = false;
+    for (StraightPiece& m : merged) {
+      if (SameDuct(m, p)) {
+        Absorb(m, p);
+        absorbed = true;
+        break;
+      }
+    }
+    if (!absorbed) merged.push_back(p);
+  }
+  return merged;
+}
+
+}  // namespace asbuilt::bim_scan

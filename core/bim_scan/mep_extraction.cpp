@@ -1,0 +1,203 @@
+#include "core/bim_scan/mep_extraction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/bim_scan/design_priors.h"
+#include "core/bim_scan/instance_components.h"
+#include "core/bim_scan/structure_points.h"
+#include "core/geometry/cloud_statistics.h"
+#include "core/geometry/kdtree.h"
+#include "core/segmentation/dbscan.h"
+
+namespace asbuilt::bim_scan {
+
+namespace {
+
+constexpr double kDefaultEps = 0.025;   // m, the paper's
+constexpr uint32_t kDefaultMinPoints = 20;
+
+Status ValidateOptions(const MepExtractionOptions& o) {
+  if (!(o.eps_m >= 0.0 && o.eps_m <= 100.0)) {
+    return MakeError(ErrorCode::kInvalidArgument, "mep extraction: eps_m must be in [0, 100] (0 = default)");
+  }
+  if (o.min_points > 10000) {
+    return MakeError(ErrorCode::kInvalidArgument, "mep extraction: min_points must be in 1..10000 (0 = default)");
+  }
+  if (o.threads < 0) return MakeError(ErrorCode::kInvalidArgument, "mep extraction: threads must be >= 0");
+  return Status::Ok();
+}
+
+Error Cancelled(const char* where) {
+  std::string m = "mep extraction: cancelled ";
+  m += where;
+  return MakeError(ErrorCode::kCancelled, m);
+}
+
+// The MEP candidates: finite points not on structure.
+std::vector<uint32_t> MepPoints(const PointCloud& scan, const std::vector<uint8_t>& on_structure, size_t* non_finite) {
+  std::vector<uint32_t> mep;
+  *non_finite = 0;
+  for (uint32_t i = 0; i < scan.size(); ++i) {
+    if (!scan.positions()[i].allFinite()) {
+      ++*non_finite;
+    } else if (!on_structure[i]) {
+      mep.push_back(i);
+    }
+  }
+  return mep;
+}
+
+// Spacing and noise of the MEP points (a k-d tree on a copy of them).
+Result<CloudScale> MeasureScale(const PointCloud& scan, const std::vector<uint32_t>& mep, int threads) {
+  PointCloud sub = scan.EmptyLike();
+  sub.positions().reserve(mep.size());
+  for (const uint32_t i : mep) sub.positions().push_back(scan.positions()[i]);
+  const KdTree tree(sub.positions());
+  CloudScaleOptions o;
+  o.threads = threads;
+  return EstimateCloudScale(sub, tree, o);
+}
+
+// Instance members (scan indices) grouped by DBSCAN label.
+std::vector<std::vector<uint32_t>> GroupInstances(const std::vector<uint32_t>& mep, const DbscanResult& db) {
+  std::vector<std::vector<uint32_t>> groups(db.cluster_sizes.size());
+  for (size_t c = 0; c < groups.size(); ++c) groups[c].reserve(db.cluster_sizes[c]);
+  for (size_t k = 0; k < mep.size(); ++k) {
+    if (db.labels[k] >= 0) groups[static_cast<size_t>(db.labels[k])].push_back(mep[k]);
+  }
+  return groups;
+}
+
+bim::AsBuiltSegment SegmentOf(const StraightPiece& p, const Eigen::Vector3d& origin, int64_t points, double noise,
+                              int instance) {
+  bim::AsBuiltSegment s;
+  s.kind = p.kind;
+  if (p.is_duct()) {
+    s.section.shape = bim::SectionShape::kRectangular;
+    s.section.width = p.width;
+    s.section.height = p.height;
+    s.width_axis = p.width_axis;
+  } else {
+    s.section.shape = bim::SectionShape::kRound;
+    s.section.radius = p.radius;
+  }
+  s.start = origin + p.At(p.t0);
+  s.end = origin + p.At(p.t1);
+  s.rms = p.rms;
+  s.inliers = points;
+  const double quality = std::clamp(1.0 - p.rms / (5.0 * std::max(noise, 0.001)), 0.1, 1.0);
+  s.confidence = std::clamp(p.coverage, 0.0, 1.0) * quality;
+  s.instance = instance;
+  return s;
+}
+
+// Appends an instance's alive pieces and its fittings (segment indices
+// remapped to the model's).
+void AppendInstance(const InstanceComponents& ic, const Eigen::Vector3d& origin, int instance,
+                    bim::AsBuiltModel& model) {
+  std::vector<int> segment_of(ic.pieces.size(), -1);
+  for (size_t k = 0; k < ic.pieces.size(); ++k) {
+    const StraightPiece& p = ic.pieces[k];
+    if (p.t1 - p.t0 <= 0.02) continue;
+    segment_of[k] = static_cast<int>(model.segments.size());
+    model.segments.push_back(SegmentOf(p, origin, ic.labels.piece_points[k], ic.noise, instance));
+  }
+  for (size_t j = 0; j < ic.junctions.size(); ++j) {
+    const Junction& jn = ic.junctions[j];
+    bim::AsBuiltFitting f;
+    f.kind = jn.kind;
+    f.centre = origin + jn.centre;
+    for (const int k : jn.pieces) {
+      if (segment_of[static_cast<size_t>(k)] >= 0) f.segments.push_back(segment_of[static_cast<size_t>(k)]);
+    }
+    f.points = ic.labels.junction_points[j];
+    const double expected = jn.kind == bim::FittingKind::kTee ? 3.0 : 2.0;
+    const double legs = static_cast<double>(f.segments.size()) / expected;
+    const double seen = std::min(1.0, static_cast<double>(f.points) / 30.0);
+    f.confidence = std::clamp(legs * seen * (jn.from_design ? 1.0 : 0.8), 0.0, 1.0);
+    f.instance = instance;
+    model.fittings.push_back(std::move(f));
+  }
+}
+
+}  // namespace
+
+Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim::DesignModel& design,
+                                               const MepExtractionOptions& options, const Progress& progress,
+                                               MepExtractionReport* report) {
+  if (Status s = ValidateOptions(options); !s.ok()) return s.error();
+  if (scan.empty()) return MakeError(ErrorCode::kInvalidData, "mep extraction: the scan has no points");
+  MepExtractionReport rep;
+  auto structure = MarkStructurePoints(scan, design.structure, progress.Sub(0.0, 0.1));
+  if (!structure.ok()) return structure.error();
+  rep.structure_points = structure->points;
+  const std::vector<uint32_t> mep = MepPoints(scan, structure->on_structure, &rep.non_finite_points);
+  if (rep.non_finite_points == scan.size()) {
+    return MakeError(ErrorCode::kInvalidData,
+                     "mep extraction: none of the " + std::to_string(scan.size()) + " scan points is finite");
+  }
+  if (mep.size() < 20) {
+    return MakeError(ErrorCode::kDegenerate, "mep extraction: no MEP points: " +
+                                                 std::to_string(rep.structure_points) +
+                                                 " points are on the design's structure, " +
+                                                 std::to_string(mep.size()) + " left");
+  }
+  bim::AsBuiltModel model;
+  model.point_class.assign(scan.size(), bim::ScanClass::kOther);
+  model.instance.assign(scan.size(), -1);
+  for (uint32_t i = 0; i < scan.size(); ++i) {
+    if (structure->on_structure[i]) model.point_class[i] = bim::ScanClass::kStructure;
+  }
+
+  auto scale = MeasureScale(scan, mep, options.threads);
+  if (!scale.ok()) return scale.error();
+  rep.spacing_m = scale->spacing;
+  rep.noise_m = scale->noise;
+  // 20 points in a disk of eps need eps >= 2.5 spacings on a surface: on a
+  // sparser scan the paper's 25 mm would shatter the runs.
+  rep.eps_m = options.eps_m > 0.0 ? options.eps_m : std::max(kDefaultEps, 3.0 * scale->spacing);
+  rep.min_points = options.min_points > 0 ? options.min_points : kDefaultMinPoints;
+  DbscanOptions db_options;
+  db_options.eps = rep.eps_m;
+  db_options.min_points = rep.min_points;
+  db_options.min_cluster_size = options.min_cluster_size > 0 ? options.min_cluster_size : 2 * rep.min_points;
+  db_options.threads = options.threads;
+  std::vector<Eigen::Vector3f> positions;
+  positions.reserve(mep.size());
+  for (const uint32_t i : mep) positions.push_back(scan.positions()[i]);
+  auto db = ClusterDbscan(positions, db_options, progress.Sub(0.1, 0.2));
+  if (!db.ok()) return db.error();
+  positions = {};
+  rep.noise_points = db->noise_points;
+  rep.instances = db->cluster_sizes.size();
+  if (db->cluster_sizes.empty()) {
+    return MakeError(ErrorCode::kDegenerate, "mep extraction: no MEP points: DBSCAN (eps " +
+                                                 std::to_string(rep.eps_m) + " m) found no instance among " +
+                                                 std::to_string(mep.size()) + " points");
+  }
+  const std::vector<std::vector<uint32_t>> groups = GroupInstances(mep, *db);
+  db = DbscanResult{};
+
+  const MepPriors priors = PriorsFrom(design, scan.origin());
+  double done = 0.0;
+  for (size_t c = 0; c < groups.size(); ++c) {
+    const double share = static_cast<double>(groups[c].size()) / static_cast<double>(mep.size());
+    const Progress sub = progress.Sub(0.2 + 0.8 * done, 0.2 + 0.8 * (done + share));
+    done += share;
+    if (!progress.Update("components", 0.2 + 0.8 * done)) return Cancelled("between instances");
+    auto ic = ExtractInstance(scan, groups[c], priors, options.threads, sub);
+    if (!ic.ok()) return ic.error();
+    const int instance = static_cast<int>(c);
+    for (size_t k = 0; k < groups[c].size(); ++k) {
+      model.instance[groups[c][k]] = instance;
+      model.point_class[groups[c][k]] = ic->labels.point_class[k];
+    }
+    AppendInstance(*ic, scan.origin(), instance, model);
+  }
+  if (report) *report = rep;
+  return model;
+}
+
+}  // namespace asbuilt::bim_scan
