@@ -2,6 +2,9 @@
 # design by geometry and topology, correcting them with the design's fitting
 # dimensions, and the whole job's pipeline (registration, extraction,
 # matching, correction, the updated IFC and the report).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 asbuilt_module(bim_update
   DEPS asbuilt::common asbuilt::cloud asbuilt::bim Eigen3::Eigen
-  PRIVATE_DEPS asbuilt::catalog)
+  PRIVATE_DEPS asbuilt::catalog nlohmann_json::nlohmann_json PkgConfig::CAIRO
+  TEST_DEPS nlohmann_json::nlohmann_json)
