@@ -13,6 +13,7 @@
 #include <set>
 
 #include "core/bim/ifc_guid.h"
+#include "core/bim/web_ifc_test_util.h"
 #include "tests/support/test_support.h"
 
 namespace asbuilt::bim {
@@ -62,43 +63,9 @@ std::vector<IfcPipe> RackPipes() {
 
 // --- web-ifc (npm) as the independent reader --------------------------------
 
-bool OnPath(const char* tool) {
-  return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-// Installs tests/ifc_js's pinned web-ifc into the build folder once (flock
-// serialises parallel ctest processes). Empty string on success, else why not.
-std::string EnsureWebIfc() {
-  if (!OnPath("node") || !OnPath("npm")) return "node/npm not installed";
-  const fs::path cache = ASBUILT_IFC_JS_CACHE;
-  if (fs::exists(cache / "node_modules/web-ifc/package.json")) return {};
-  fs::create_directories(cache);
-  for (const char* f : {"package.json", "package-lock.json"})
-    fs::copy_file(fs::path(ASBUILT_IFC_JS_DIR) / f, cache / f, fs::copy_options::overwrite_existing);
-  const std::string command = "cd '" + cache.string() +
-                              "' && flock .install.lock sh -c '[ -f node_modules/web-ifc/package.json ] || "
-                              "npm ci --no-audit --no-fund --loglevel=error' > npm.log 2>&1";
-  if (std::system(command.c_str()) != 0)
-    return "npm ci failed (offline?); see " + (cache / "npm.log").string();
-  return {};
-}
-
-// Runs read_ifc.js on `ifc`; fails the test when web-ifc cannot read it.
 nlohmann::json ReadWithWebIfc(const std::string& ifc, const TempDir& dir) {
-  const std::string out = dir.File("web-ifc.json");
-  const std::string err = dir.File("web-ifc.err");
-  const std::string command = "NODE_PATH='" + (fs::path(ASBUILT_IFC_JS_CACHE) / "node_modules").string() +
-                              "' node '" + ASBUILT_IFC_JS_DIR + "/read_ifc.js' '" + ifc + "' > '" + out +
-                              "' 2> '" + err + "'";
-  const int rc = std::system(command.c_str());
-  EXPECT_EQ(rc, 0) << ReadFile(err);
-  if (rc != 0) return {};
-  return nlohmann::json::parse(ReadFile(out));
+  return testing::RunWebIfcScript("read_ifc.js", ifc, dir);
 }
-
-#define REQUIRE_WEB_IFC()                                   \
-  if (const std::string why = EnsureWebIfc(); !why.empty()) \
-  GTEST_SKIP() << "web-ifc unavailable: " << why
 
 Eigen::Vector3d Vec(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
