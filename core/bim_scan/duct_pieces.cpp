@@ -64,13 +64,12 @@ std::vector<Face> PlanarFaces(const PointCloud& cloud, const CloudScale& scale,
   return faces;
 }
 
-// Across-offsets (along the side's normal) of the bottom points beside a
-// vertical face, within the middle of its extent.
-std::vector<double> BottomOffsets(const PointCloud& cloud, const Face& side, const std::vector<Face>& faces,
-                                  double* bottom_z) {
-  std::vector<double> c;
+// The bottom points beside a vertical face, within the middle of its
+// extent: (t along the face's axis, across-offset along its normal).
+std::vector<Eigen::Vector2d> BottomPoints(const PointCloud& cloud, const Face& side, const std::vector<Face>& faces,
+                                          double* bottom_z) {
+  std::vector<Eigen::Vector2d> out;
   double zsum = 0.0;
-  size_t zn = 0;
   const double margin = 0.1 * (side.t1 - side.t0);
   for (const Face& h : faces) {
     if (!h.horizontal || std::abs(h.plane.centroid.z() - side.z0) > 0.03) continue;
@@ -78,25 +77,21 @@ std::vector<double> BottomOffsets(const PointCloud& cloud, const Face& side, con
       const Vector3d p = cloud.positions()[i].cast<double>();
       const double t = side.axis.dot(p);
       if (t < side.t0 + margin || t > side.t1 - margin) continue;
-      c.push_back(side.plane.Distance(p));
+      out.emplace_back(t, side.plane.Distance(p));
       zsum += p.z();
-      ++zn;
     }
   }
-  if (zn > 0) *bottom_z = zsum / static_cast<double>(zn);
-  return c;
+  if (!out.empty()) *bottom_z = zsum / static_cast<double>(out.size());
+  return out;
 }
 
-// The contiguous occupied extent of |offsets| on the side holding most of
-// them, starting at the face; sign is +1 / -1 for the side.
-double ContiguousWidth(const std::vector<double>& offsets, double bin, double max_side, int* sign) {
-  size_t positive = 0;
-  for (const double c : offsets) positive += c > 0.0 ? 1 : 0;
-  *sign = 2 * positive >= offsets.size() ? 1 : -1;
+// The contiguous occupied extent of the offsets on the side given by sign,
+// starting at the face.
+double ContiguousWidth(const std::vector<double>& offsets, int sign, double bin, double max_side) {
   const int bins = static_cast<int>(std::ceil(max_side / bin)) + 1;
   std::vector<int> hist(static_cast<size_t>(bins), 0);
   for (const double c : offsets) {
-    const double a = c * *sign;
+    const double a = c * sign;
     if (a < 0.0 || a >= max_side) continue;
     ++hist[static_cast<size_t>(a / bin)];
   }
@@ -111,6 +106,31 @@ double ContiguousWidth(const std::vector<double>& offsets, double bin, double ma
     }
   }
   return last < 0 ? 0.0 : (last + 1) * bin;
+}
+
+// The duct's side of the face (most bottom points) and its width: the
+// median over five slices along the face of the contiguous width, so that
+// the bottom of a joining duct (an L at an elbow, a tee's branch) in one
+// slice does not widen it.
+double BottomWidth(const std::vector<Eigen::Vector2d>& bottom, const Face& side, double bin, double max_side,
+                   int* sign) {
+  size_t positive = 0;
+  for (const Eigen::Vector2d& b : bottom) positive += b.y() > 0.0 ? 1 : 0;
+  *sign = 2 * positive >= bottom.size() ? 1 : -1;
+  constexpr int kSlices = 5;
+  std::vector<std::vector<double>> slices(kSlices);
+  const double length = side.t1 - side.t0;
+  for (const Eigen::Vector2d& b : bottom) {
+    const int k = std::clamp(static_cast<int>((b.x() - side.t0) / length * kSlices), 0, kSlices - 1);
+    slices[static_cast<size_t>(k)].push_back(b.y());
+  }
+  std::vector<double> widths;
+  for (const auto& slice : slices) {
+    if (slice.size() >= 5) widths.push_back(ContiguousWidth(slice, *sign, bin, max_side));
+  }
+  if (widths.empty()) return 0.0;
+  std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
+  return widths[widths.size() / 2];
 }
 
 // A vertical face at the given offset (within tolerance) on the duct's side.
@@ -136,11 +156,11 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
                                            const std::vector<Face>& faces, const DuctSearch& search) {
   if (side.t1 - side.t0 < 0.15 || side.z1 - side.z0 < 0.5 * search.min_side_m) return std::nullopt;
   double bottom_z = side.z0;
-  const std::vector<double> offsets = BottomOffsets(cloud, side, faces, &bottom_z);
-  if (offsets.size() < 30) return std::nullopt;
+  const std::vector<Eigen::Vector2d> bottom = BottomPoints(cloud, side, faces, &bottom_z);
+  if (bottom.size() < 30) return std::nullopt;
   int sign = 1;
   const double bin = std::max(0.01, 1.5 * scale.spacing);
-  double width = ContiguousWidth(offsets, bin, search.max_side_m, &sign);
+  double width = BottomWidth(bottom, side, bin, search.max_side_m, &sign);
   if (width < search.min_side_m) return std::nullopt;
   double top = side.z1;
   double t0 = side.t0, t1 = side.t1;

@@ -40,7 +40,49 @@ bool SameSection(const StraightPiece& a, const StraightPiece& b, double rel) {
   return Mismatch(a.width, b.width) < rel && Mismatch(a.height, b.height) < rel;
 }
 
-// Coaxial pieces of one section facing each other across a gap: one piece.
+// Lateral offset of b's axis from a's (perpendicular to a's direction).
+Vector3d Lateral(const StraightPiece& a, const StraightPiece& b) {
+  const Vector3d d = b.point - a.point;
+  return d - d.dot(a.direction) * a.direction;
+}
+
+// Two duct pieces on one duct: parallel, one bottom, a side in common
+// (a piece seen from one side only may be narrower than the duct).
+bool ShareDuctSide(const StraightPiece& a, const StraightPiece& b) {
+  if (std::abs(a.direction.dot(b.direction)) < 0.999 || Mismatch(a.width, b.width) > 0.3) return false;
+  if (std::abs((a.point.z() - 0.5 * a.height) - (b.point.z() - 0.5 * b.height)) > 0.03) return false;
+  if (Mismatch(a.height, b.height) > 0.15) return false;
+  const double dw = Lateral(a, b).dot(a.width_axis);
+  const double a_lo = -0.5 * a.width, a_hi = 0.5 * a.width;
+  const double b_lo = dw - 0.5 * b.width, b_hi = dw + 0.5 * b.width;
+  return std::abs(a_lo - b_lo) < 0.03 || std::abs(a_hi - b_hi) < 0.03;
+}
+
+bool Mergeable(const StraightPiece& a, const StraightPiece& b, double tol) {
+  if (a.kind != b.kind) return false;
+  if (a.is_duct()) return ShareDuctSide(a, b);
+  if (!SameSection(a, b, 0.12) || std::abs(a.direction.dot(b.direction)) < 0.9995) return false;
+  return Lateral(a, b).norm() <= 0.3 * std::min(a.HalfSize(), b.HalfSize()) + tol;
+}
+
+// b into a: the union of the extents; the section of the better seen one.
+void Absorb(StraightPiece& a, StraightPiece& b, double lo, double hi) {
+  a.t0 = std::min(a.t0, lo);
+  a.t1 = std::max(a.t1, hi);
+  a.inliers += b.inliers;
+  if (b.coverage > a.coverage) {
+    a.point += Lateral(a, b);
+    a.width = b.width;
+    a.height = b.height;
+    a.radius = b.radius;
+    a.width_axis = b.width_axis;
+    a.rms = b.rms;
+    a.coverage = b.coverage;
+  }
+  b.t1 = b.t0;
+}
+
+// Pieces of one run cut by a shadow (or seen from two sides): one piece.
 void MergeShadowed(std::vector<StraightPiece>& pieces, double tol) {
   for (bool changed = true; changed;) {
     changed = false;
@@ -48,19 +90,11 @@ void MergeShadowed(std::vector<StraightPiece>& pieces, double tol) {
       for (size_t b = a + 1; b < pieces.size() && !changed; ++b) {
         StraightPiece& A = pieces[a];
         StraightPiece& B = pieces[b];
-        if (!Alive(A) || !Alive(B) || !SameSection(A, B, 0.12)) continue;
-        if (std::abs(A.direction.dot(B.direction)) < 0.9995) continue;
-        const Vector3d d = B.point - A.point;
-        if ((d - d.dot(A.direction) * A.direction).norm() > 0.3 * std::min(A.HalfSize(), B.HalfSize()) + tol) continue;
+        if (!Alive(A) || !Alive(B) || !Mergeable(A, B, tol)) continue;
         const double b0 = A.Param(EndPoint(B, 0)), b1 = A.Param(EndPoint(B, 1));
         const double lo = std::min(b0, b1), hi = std::max(b0, b1);
-        const double gap = std::max(lo - A.t1, A.t0 - hi);
-        if (gap > 1.5) continue;
-        A.t0 = std::min(A.t0, lo);
-        A.t1 = std::max(A.t1, hi);
-        A.inliers += B.inliers;
-        A.coverage = std::max(A.coverage, B.coverage);
-        B.t1 = B.t0;
+        if (std::max(lo - A.t1, A.t0 - hi) > 1.5) continue;
+        Absorb(A, B, lo, hi);
         changed = true;
       }
     }
@@ -86,7 +120,8 @@ std::optional<TeeHit> TeeAt(const std::vector<StraightPiece>& pieces, int a, int
   const double hA = A.HalfAcross(across);
   if ((P - Q).norm() > 0.5 * hA + tol) return std::nullopt;
   const double delta = (Q - EndPoint(B, side)).dot(Outward(B, side));
-  if (delta < 0.3 * hA || delta > hA + 3.0 * B.HalfSize() + 0.3) return std::nullopt;
+  // The branch's cylinder often runs on into the run's surface, up to its axis.
+  if (delta < -0.5 * hA || delta > hA + 3.0 * B.HalfSize() + 0.3) return std::nullopt;
   const double margin = 0.5 * B.HalfSize();
   if (s - A.t0 < margin || A.t1 - s < margin) return std::nullopt;  // the run must continue past it
   return TeeHit{a, b, side, s, std::abs(delta - hA) + (P - Q).norm(), 0.5 * (P + Q)};
@@ -277,8 +312,13 @@ void ReducerOffsets(Junction& j, const std::vector<StraightPiece>& pieces, const
   }
 }
 
-// Trims each leg's end at the centre to the leg offset (never extends it)
-// and sets the reach of the fitting's surface.
+// Sets each leg's end at the centre to the leg offset: trimmed where the
+// piece runs on into the fitting, extended where it stops short by less
+// than kMaxExtension (the cylinder or face fit loses the last centimetres
+// before a fitting; a longer gap is a shadow and stays unseen). Sets the
+// reach of the fitting's surface.
+constexpr double kMaxExtension = 0.1;
+
 void TrimLegs(Junction& j, std::vector<StraightPiece>& pieces, double tol) {
   j.reach = 0.0;
   for (size_t k = 0; k < j.pieces.size(); ++k) {
@@ -286,11 +326,14 @@ void TrimLegs(Junction& j, std::vector<StraightPiece>& pieces, double tol) {
     const double tc = p.Param(j.centre);
     const double l = j.leg_offsets[k];
     if (p.direction.dot(LegDirection(p, j.centre)) > 0) {
-      p.t0 = std::max(p.t0, tc + l);
+      const double target = tc + l;
+      if (p.t0 < target || p.t0 - target < kMaxExtension) p.t0 = target;
     } else {
-      p.t1 = std::min(p.t1, tc - l);
+      const double target = tc - l;
+      if (p.t1 > target || target - p.t1 < kMaxExtension) p.t1 = target;
     }
-    j.reach = std::max(j.reach, std::hypot(l, p.HalfSize()) + tol);
+    const double half_diagonal = p.is_duct() ? 0.5 * std::hypot(p.width, p.height) : p.radius;
+    j.reach = std::max(j.reach, std::hypot(l, half_diagonal) + tol);
   }
 }
 

@@ -5,7 +5,11 @@
 #include <string>
 
 #include "core/bim_scan/design_priors.h"
+#include "core/bim_scan/free_ends.h"
 #include "core/bim_scan/instance_components.h"
+#include "core/bim_scan/junctions.h"
+#include "core/bim_scan/point_labels.h"
+#include "core/bim_scan/spacing_quantile.h"
 #include "core/bim_scan/structure_points.h"
 #include "core/geometry/cloud_statistics.h"
 #include "core/geometry/kdtree.h"
@@ -49,15 +53,20 @@ std::vector<uint32_t> MepPoints(const PointCloud& scan, const std::vector<uint8_
   return mep;
 }
 
+struct MepScale {
+  CloudScale scale;
+  double sparse_spacing = 0.0;  // 90th percentile of the local spacing
+};
+
 // Spacing and noise of the MEP points (a k-d tree on a copy of them).
-Result<CloudScale> MeasureScale(const PointCloud& scan, const std::vector<uint32_t>& mep, int threads) {
-  PointCloud sub = scan.EmptyLike();
-  sub.positions().reserve(mep.size());
-  for (const uint32_t i : mep) sub.positions().push_back(scan.positions()[i]);
+Result<MepScale> MeasureScale(const PointCloud& scan, const std::vector<uint32_t>& mep, int threads) {
+  PointCloud sub = InstanceCloud(scan, mep);
   const KdTree tree(sub.positions());
   CloudScaleOptions o;
   o.threads = threads;
-  return EstimateCloudScale(sub, tree, o);
+  auto scale = EstimateCloudScale(sub, tree, o);
+  if (!scale.ok()) return scale.error();
+  return MepScale{*scale, SpacingQuantile(sub.positions(), tree, 0.9)};
 }
 
 // Instance members (scan indices) grouped by DBSCAN label.
@@ -93,33 +102,38 @@ bim::AsBuiltSegment SegmentOf(const StraightPiece& p, const Eigen::Vector3d& ori
   return s;
 }
 
-// Appends an instance's alive pieces and its fittings (segment indices
-// remapped to the model's).
-void AppendInstance(const InstanceComponents& ic, const Eigen::Vector3d& origin, int instance,
-                    bim::AsBuiltModel& model) {
-  std::vector<int> segment_of(ic.pieces.size(), -1);
-  for (size_t k = 0; k < ic.pieces.size(); ++k) {
-    const StraightPiece& p = ic.pieces[k];
+// The model's segments (alive pieces) and fittings (segment indices remapped).
+void AppendComponents(const std::vector<StraightPiece>& pieces, const std::vector<Junction>& junctions,
+                      const LabelCounts& counts, const Eigen::Vector3d& origin, double noise,
+                      bim::AsBuiltModel& model) {
+  std::vector<int> segment_of(pieces.size(), -1);
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    const StraightPiece& p = pieces[k];
     if (p.t1 - p.t0 <= 0.02) continue;
     segment_of[k] = static_cast<int>(model.segments.size());
-    model.segments.push_back(SegmentOf(p, origin, ic.labels.piece_points[k], ic.noise, instance));
+    model.segments.push_back(SegmentOf(p, origin, counts.piece_points[k], noise, p.instance));
   }
-  for (size_t j = 0; j < ic.junctions.size(); ++j) {
-    const Junction& jn = ic.junctions[j];
+  for (size_t j = 0; j < junctions.size(); ++j) {
+    const Junction& jn = junctions[j];
     bim::AsBuiltFitting f;
     f.kind = jn.kind;
     f.centre = origin + jn.centre;
     for (const int k : jn.pieces) {
       if (segment_of[static_cast<size_t>(k)] >= 0) f.segments.push_back(segment_of[static_cast<size_t>(k)]);
     }
-    f.points = ic.labels.junction_points[j];
+    f.points = counts.junction_points[j];
     const double expected = jn.kind == bim::FittingKind::kTee ? 3.0 : 2.0;
     const double legs = static_cast<double>(f.segments.size()) / expected;
     const double seen = std::min(1.0, static_cast<double>(f.points) / 30.0);
     f.confidence = std::clamp(legs * seen * (jn.from_design ? 1.0 : 0.8), 0.0, 1.0);
-    f.instance = instance;
+    f.instance = jn.pieces.empty() ? -1 : pieces[static_cast<size_t>(jn.pieces.front())].instance;
     model.fittings.push_back(std::move(f));
   }
+}
+
+Eigen::AlignedBox3d BoundsOf(const PointCloud& cloud) {
+  const Eigen::AlignedBox3f b = cloud.LocalBounds();
+  return Eigen::AlignedBox3d(b.min().cast<double>(), b.max().cast<double>());
 }
 
 }  // namespace
@@ -153,11 +167,12 @@ Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim
 
   auto scale = MeasureScale(scan, mep, options.threads);
   if (!scale.ok()) return scale.error();
-  rep.spacing_m = scale->spacing;
-  rep.noise_m = scale->noise;
+  rep.spacing_m = scale->scale.spacing;
+  rep.noise_m = scale->scale.noise;
+  rep.sparse_spacing_m = scale->sparse_spacing;
   // 20 points in a disk of eps need eps >= 2.5 spacings on a surface: on a
   // sparser scan the paper's 25 mm would shatter the runs.
-  rep.eps_m = options.eps_m > 0.0 ? options.eps_m : std::max(kDefaultEps, 3.0 * scale->spacing);
+  rep.eps_m = options.eps_m > 0.0 ? options.eps_m : std::max(kDefaultEps, 3.0 * scale->sparse_spacing);
   rep.min_points = options.min_points > 0 ? options.min_points : kDefaultMinPoints;
   DbscanOptions db_options;
   db_options.eps = rep.eps_m;
@@ -181,21 +196,43 @@ Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim
   db = DbscanResult{};
 
   const MepPriors priors = PriorsFrom(design, scan.origin());
+  std::vector<StraightPiece> pieces;
   double done = 0.0;
   for (size_t c = 0; c < groups.size(); ++c) {
     const double share = static_cast<double>(groups[c].size()) / static_cast<double>(mep.size());
-    const Progress sub = progress.Sub(0.2 + 0.8 * done, 0.2 + 0.8 * (done + share));
+    const Progress sub = progress.Sub(0.2 + 0.7 * done, 0.2 + 0.7 * (done + share));
     done += share;
-    if (!progress.Update("components", 0.2 + 0.8 * done)) return Cancelled("between instances");
-    auto ic = ExtractInstance(scan, groups[c], priors, options.threads, sub);
-    if (!ic.ok()) return ic.error();
-    const int instance = static_cast<int>(c);
-    for (size_t k = 0; k < groups[c].size(); ++k) {
-      model.instance[groups[c][k]] = instance;
-      model.point_class[groups[c][k]] = ic->labels.point_class[k];
-    }
-    AppendInstance(*ic, scan.origin(), instance, model);
+    if (!progress.Update("components", 0.2 + 0.7 * done)) return Cancelled("between instances");
+    auto ip = ExtractInstancePieces(scan, groups[c], static_cast<int>(c), priors, options.threads, sub);
+    if (!ip.ok()) return ip.error();
+    pieces.insert(pieces.end(), ip->pieces.begin(), ip->pieces.end());
   }
+  const double tol = std::max(4.0 * scale->scale.noise, 0.006);
+  const std::vector<Junction> junctions = FindJunctions(pieces, priors, tol);
+  const auto at_fitting = EndsAtFittings(pieces, junctions);
+  for (const auto& group : groups) {
+    const PointCloud cloud = InstanceCloud(scan, group);
+    ExtendFreeEnds(cloud, pieces, PiecesNear(BoundsOf(cloud), pieces, tol + kMaxFreeEndGrowth), at_fitting, tol,
+                   scale->scale.spacing);
+  }
+
+  LabelCounts counts{std::vector<int64_t>(pieces.size(), 0), std::vector<int64_t>(junctions.size(), 0)};
+  for (size_t c = 0; c < groups.size(); ++c) {
+    if (!progress.Update("labels", static_cast<double>(c) / static_cast<double>(groups.size()))) {
+      return Cancelled("while labelling points");
+    }
+    const PointCloud cloud = InstanceCloud(scan, groups[c]);
+    const Eigen::AlignedBox3d bounds = BoundsOf(cloud);
+    const std::vector<int> near_pieces = PiecesNear(bounds, pieces, tol);
+    const std::vector<int> near_junctions = JunctionsNear(bounds, junctions);
+    const std::vector<bim::ScanClass> cls =
+        LabelPoints(cloud, pieces, near_pieces, junctions, near_junctions, tol, counts);
+    for (size_t k = 0; k < groups[c].size(); ++k) {
+      model.instance[groups[c][k]] = static_cast<int32_t>(c);
+      model.point_class[groups[c][k]] = cls[k];
+    }
+  }
+  AppendComponents(pieces, junctions, counts, scan.origin(), scale->scale.noise, model);
   if (report) *report = rep;
   return model;
 }

@@ -53,6 +53,7 @@ struct MepExtractionOptions {
 // What was measured and derived (for the report).
 struct MepExtractionReport {
   double spacing_m = 0.0;          // median point spacing of the MEP points
+  double sparse_spacing_m = 0.0;   // its 90th percentile (eps follows it)
   double noise_m = 0.0;            // measured surface noise
   double eps_m = 0.0;              // DBSCAN eps used
   uint32_t min_points = 0;

@@ -16,11 +16,12 @@ Eigen::AlignedBox3d PieceBounds(const StraightPiece& p, double grow) {
   return box;
 }
 
-void LabelPieces(const PointCloud& instance, const std::vector<StraightPiece>& pieces, double tolerance,
-                 InstanceLabels& out, std::vector<uint8_t>& taken) {
-  const auto& pos = instance.positions();
-  for (size_t k = 0; k < pieces.size(); ++k) {
-    const StraightPiece& piece = pieces[k];
+void LabelPieces(const PointCloud& cloud, const std::vector<StraightPiece>& pieces, std::span<const int> ids,
+                 double tolerance, std::vector<bim::ScanClass>& out, std::vector<uint8_t>& taken,
+                 LabelCounts& counts) {
+  const auto& pos = cloud.positions();
+  for (const int k : ids) {
+    const StraightPiece& piece = pieces[static_cast<size_t>(k)];
     if (piece.t1 <= piece.t0) continue;
     const Eigen::AlignedBox3d box = PieceBounds(piece, tolerance);
     const bim::ScanClass cls = ClassOf(piece);
@@ -29,34 +30,55 @@ void LabelPieces(const PointCloud& instance, const std::vector<StraightPiece>& p
       const Eigen::Vector3d p = pos[i].cast<double>();
       if (!box.contains(p) || !OnPieceSurface(piece, p, tolerance)) continue;
       taken[i] = 1;
-      out.point_class[i] = cls;
-      ++out.piece_points[k];
+      out[i] = cls;
+      ++counts.piece_points[static_cast<size_t>(k)];
     }
   }
 }
 
-void LabelFittings(const PointCloud& instance, const std::vector<Junction>& junctions, InstanceLabels& out,
-                   const std::vector<uint8_t>& taken) {
-  const auto& pos = instance.positions();
+void LabelFittings(const PointCloud& cloud, const std::vector<Junction>& junctions, std::span<const int> ids,
+                   std::vector<bim::ScanClass>& out, const std::vector<uint8_t>& taken, LabelCounts& counts) {
+  if (ids.empty()) return;
+  const auto& pos = cloud.positions();
   for (size_t i = 0; i < pos.size(); ++i) {
     if (taken[i]) continue;
     const Eigen::Vector3d p = pos[i].cast<double>();
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < junctions.size(); ++j) {
-      const double d = (p - junctions[j].centre).norm();
-      if (d <= junctions[j].reach && d < best_d) {
+    for (const int j : ids) {
+      const Junction& jn = junctions[static_cast<size_t>(j)];
+      const double d = (p - jn.centre).norm();
+      if (d <= jn.reach && d < best_d) {
         best_d = d;
-        best = static_cast<int>(j);
+        best = j;
       }
     }
     if (best < 0) continue;
-    out.point_class[i] = ClassOf(junctions[static_cast<size_t>(best)].kind);
-    ++out.junction_points[static_cast<size_t>(best)];
+    out[i] = ClassOf(junctions[static_cast<size_t>(best)].kind);
+    ++counts.junction_points[static_cast<size_t>(best)];
   }
 }
 
 }  // namespace
+
+std::vector<int> PiecesNear(const Eigen::AlignedBox3d& bounds, const std::vector<StraightPiece>& pieces, double tol) {
+  std::vector<int> ids;
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    if (pieces[k].t1 > pieces[k].t0 && PieceBounds(pieces[k], tol).intersects(bounds)) ids.push_back(static_cast<int>(k));
+  }
+  return ids;
+}
+
+std::vector<int> JunctionsNear(const Eigen::AlignedBox3d& bounds, const std::vector<Junction>& junctions) {
+  std::vector<int> ids;
+  for (size_t j = 0; j < junctions.size(); ++j) {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(junctions[j].reach);
+    if (Eigen::AlignedBox3d(junctions[j].centre - r, junctions[j].centre + r).intersects(bounds)) {
+      ids.push_back(static_cast<int>(j));
+    }
+  }
+  return ids;
+}
 
 bim::ScanClass ClassOf(const StraightPiece& piece) {
   return piece.is_duct() ? bim::ScanClass::kDuct : bim::ScanClass::kPipe;
@@ -81,18 +103,17 @@ bool OnPieceSurface(const StraightPiece& piece, const Eigen::Vector3d& p, double
   const double h = std::abs(radial.dot(piece.direction.cross(piece.width_axis)));
   const double hw = 0.5 * piece.width, hh = 0.5 * piece.height;
   if (w > hw + tolerance || h > hh + tolerance) return false;
-  return w >= hw - tolerance || h >= hh - tolerance;  // on a face, not inside
+  // On a face, or on an end cap (a closed duct's visible end), not inside.
+  return w >= hw - tolerance || h >= hh - tolerance || t <= piece.t0 + tolerance || t >= piece.t1 - tolerance;
 }
 
-InstanceLabels LabelInstance(const PointCloud& instance, const std::vector<StraightPiece>& pieces,
-                             const std::vector<Junction>& junctions, double tolerance) {
-  InstanceLabels out;
-  out.point_class.assign(instance.size(), bim::ScanClass::kOther);
-  out.piece_points.assign(pieces.size(), 0);
-  out.junction_points.assign(junctions.size(), 0);
-  std::vector<uint8_t> taken(instance.size(), 0);
-  LabelPieces(instance, pieces, tolerance, out, taken);
-  LabelFittings(instance, junctions, out, taken);
+std::vector<bim::ScanClass> LabelPoints(const PointCloud& cloud, const std::vector<StraightPiece>& pieces,
+                                        std::span<const int> piece_ids, const std::vector<Junction>& junctions,
+                                        std::span<const int> junction_ids, double tolerance, LabelCounts& counts) {
+  std::vector<bim::ScanClass> out(cloud.size(), bim::ScanClass::kOther);
+  std::vector<uint8_t> taken(cloud.size(), 0);
+  LabelPieces(cloud, pieces, piece_ids, tolerance, out, taken, counts);
+  LabelFittings(cloud, junctions, junction_ids, out, taken, counts);
   return out;
 }
 

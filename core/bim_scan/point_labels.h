@@ -1,12 +1,14 @@
 // Step 5 of ExtractMepComponents: the class of every point of an instance
-// once its pieces and fittings are known. A piece's points are those within
+// once the pieces and fittings are known. A piece's points are those within
 // `tolerance` of its surface (round: the cylinder; rectangular: the
 // oriented box) inside its final extent; a fitting's are the points no
 // piece took within its reach of its centre (the nearest fitting's, where
 // two reach); the rest are other (hangers, clutter, unexplained).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/bim/scan_class.h"
@@ -16,15 +18,22 @@
 
 namespace asbuilt::bim_scan {
 
-struct InstanceLabels {
-  std::vector<bim::ScanClass> point_class;  // per instance point
-  std::vector<int64_t> piece_points;        // per piece: points labelled
-  std::vector<int64_t> junction_points;     // per junction
+struct LabelCounts {
+  std::vector<int64_t> piece_points;     // per piece: points labelled
+  std::vector<int64_t> junction_points;  // per junction
 };
 
-// Pieces with t1 <= t0 take no points.
-InstanceLabels LabelInstance(const PointCloud& instance, const std::vector<StraightPiece>& pieces,
-                             const std::vector<Junction>& junctions, double tolerance);
+// The pieces and junctions that may hold points of `cloud` (their bounds
+// meet the cloud's, grown by the tolerance).
+std::vector<int> PiecesNear(const Eigen::AlignedBox3d& bounds, const std::vector<StraightPiece>& pieces, double tol);
+std::vector<int> JunctionsNear(const Eigen::AlignedBox3d& bounds, const std::vector<Junction>& junctions);
+
+// Labels the cloud's points with the pieces and junctions given by index;
+// adds to `counts` (sized to the pieces and junctions). Pieces with
+// t1 <= t0 take no points.
+std::vector<bim::ScanClass> LabelPoints(const PointCloud& cloud, const std::vector<StraightPiece>& pieces,
+                                        std::span<const int> piece_ids, const std::vector<Junction>& junctions,
+                                        std::span<const int> junction_ids, double tolerance, LabelCounts& counts);
 
 // Whether p lies within `tolerance` of the piece's surface, inside [t0, t1] grown by it.
 bool OnPieceSurface(const StraightPiece& piece, const Eigen::Vector3d& p, double tolerance);

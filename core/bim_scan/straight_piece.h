@@ -4,7 +4,7 @@
 // topology step (junctions.h) and the labelling.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -24,6 +24,7 @@ struct StraightPiece {
   double rms = 0.0;                                      // m
   int64_t inliers = 0;
   double coverage = 0.0;                                 // [0, 1]: arc seen / 180 deg, duct faces seen / 3
+  int instance = -1;                                     // the DBSCAN instance it was found in
 
   bool is_duct() const { return kind == bim::DesignKind::kDuctSegment; }
   // Half the largest section dimension: how far the surface is from the axis at most.
