@@ -5,6 +5,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 asbuilt_module(bim_update
-  DEPS asbuilt::common asbuilt::cloud asbuilt::bim Eigen3::Eigen
-  PRIVATE_DEPS asbuilt::catalog nlohmann_json::nlohmann_json PkgConfig::CAIRO
-  TEST_DEPS nlohmann_json::nlohmann_json)
+  DEPS asbuilt::common asbuilt::cloud asbuilt::bim asbuilt::bim_scan asbuilt::registration Eigen3::Eigen
+  PRIVATE_DEPS asbuilt::geometry asbuilt::catalog nlohmann_json::nlohmann_json PkgConfig::CAIRO spdlog::spdlog
+  TEST_DEPS nlohmann_json::nlohmann_json asbuilt::synth)

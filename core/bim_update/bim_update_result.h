@@ -12,6 +12,7 @@
 #include "core/bim/as_built_model.h"
 #include "core/bim/design_model.h"
 #include "core/bim_update/component_verdicts.h"
+#include "core/cloud/point_cloud.h"
 
 namespace asbuilt::bim {
 
@@ -52,6 +53,7 @@ struct BimUpdateResult {
   std::array<int64_t, 7> class_points{};     // points per ScanClass
   std::vector<StageSeconds> timings;
   std::string updated_ifc;                   // the updated IFC text (same schema as the design)
+  PointCloud scan;                           // preprocessed, in the design's frame (as_built.point_class order)
 };
 
 }  // namespace asbuilt::bim
