@@ -124,6 +124,7 @@ Result<DatasetRecord> SqliteMetadataStore::InsertDataset(DatasetRecord record) {
     return Status::Ok();
   });
   if (!st.ok()) return st.error();
+  if (options_.on_dataset_inserted) options_.on_dataset_inserted(record);
   return record;
 }
 

@@ -28,6 +28,10 @@ struct SqliteMetadataStoreOptions {
   std::function<bool(std::string_view sha256)> blob_exists;
   // Microseconds since the epoch; the system clock when unset (tests pin it).
   std::function<int64_t()> now_us;
+  // Called after a dataset was committed (an upload completed, a job
+  // registered an output): the server starts preparing its view. Must only
+  // queue work, never block or call back into the store's writer.
+  std::function<void(const DatasetRecord&)> on_dataset_inserted;
 };
 
 class SqliteMetadataStore final : public MetadataStore {

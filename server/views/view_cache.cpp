@@ -9,9 +9,10 @@
 namespace asbuilt::views {
 namespace {
 
-Result<PointCloud> ReadCloud(const std::filesystem::path& path, const std::string& what) {
+Result<PointCloud> ReadCloud(const std::filesystem::path& path, const std::string& what, const Progress& progress) {
   io::ReadOptions options;
   options.non_finite = io::NonFinitePolicy::kDrop;  // a viewer shows what can be shown
+  options.progress = progress;
   auto read = io::ReadPointCloud(path.string(), options);
   if (!read.ok()) return MakeError(read.error().code, what + ": " + read.error().message);
   return std::move(read->cloud);
@@ -41,13 +42,15 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Load(const std::string& key
   return view;
 }
 
-Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::DatasetFile& file, const std::string& what) {
+Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::DatasetFile& file, const std::string& what,
+                                                           const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
+  builds_.fetch_add(1);
   auto path = blobs_.Path(file.sha256);
   if (!path.ok()) return MakeError(path.error().code, what + ": " + path.error().message);
-  auto cloud = ReadCloud(*path, what);
+  auto cloud = ReadCloud(*path, what, progress.Sub(0.0, 0.6));
   if (!cloud.ok()) return cloud.error();
-  auto lod = BuildViewLod(*cloud, options_.lod);
+  auto lod = BuildViewLod(*cloud, options_.lod, progress.Sub(0.6, 0.9));
   if (!lod.ok()) return MakeError(lod.error().code, what + ": " + lod.error().message);
   auto writer = blobs_.NewWriter();
   if (!writer.ok()) return writer.error();
@@ -71,7 +74,7 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::Datase
 }
 
 Result<std::shared_ptr<const CachedView>> ViewCache::Get(const storage::DatasetFile& file, const std::string& what,
-                                                         bool* built_now) {
+                                                         bool* built_now, const Progress& progress) {
   *built_now = false;
   const std::string key = Key(file.sha256);
   if (auto view = Load(key); view.ok()) return view;
@@ -80,7 +83,7 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Get(const storage::DatasetF
   // Another request may have built it while this one waited.
   if (auto view = Load(key); view.ok()) return view;
   *built_now = true;
-  return Build(file, what);
+  return Build(file, what, progress);
 }
 
 }  // namespace asbuilt::views

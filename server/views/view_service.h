@@ -22,6 +22,9 @@ class ViewServiceImpl final : public v1::ViewService::Service {
   grpc::Status GetViewTiles(grpc::ServerContext* context, const v1::GetViewTilesRequest* request,
                             grpc::ServerWriter<v1::ViewTile>* writer) override;
 
+  // The views this service serves (ViewPrebuilder fills it ahead of requests).
+  ViewCache& cache() { return cache_; }
+
  private:
   Result<std::shared_ptr<const CachedView>> ViewOf(const grpc::ServerContext& context, const std::string& dataset_id,
                                                    bool* built_now);
