@@ -7,7 +7,8 @@ import { browserResumeStore, Uploader } from "../api/uploader";
 import type { Dataset } from "../gen/asbuilt/v1/datasets";
 import { JobState, JobType, type Job } from "../gen/asbuilt/v1/jobs";
 import { PickGroups, toGlobal, type SeedTarget } from "../picks/pick_groups";
-import type { ColorMode } from "../viewer/colors";
+import { classLegend, classSchemeOf, hexCss, type ColorMode } from "../viewer/colors";
+import { DEVIATION_BANDS, EXTRA_COLOR, MISSING_COLOR, deviationText, geometryLines, sortComponents, typeLabel, type BimComponent, type BimSortKey } from "../results/bim_report";
 import { Viewer } from "../viewer/viewer";
 import { DatasetsPanel } from "./datasets_panel";
 import { clear, h } from "./dom";
@@ -36,6 +37,8 @@ export class App {
   private readonly colorSelect = h("select", { class: "select", title: "Colour (1–5)", "data-testid": "color-mode" });
   private readonly serverBadge = h("span", { class: "server-badge" }, "connecting…");
   private readonly viewerTitle = h("div", { class: "viewer-title" }, "No dataset open");
+  private readonly legend = h("div", { class: "legend", "data-testid": "legend" });
+  private bimSort: { key: BimSortKey; descending: boolean } = { key: "deviation", descending: true };
   private tool: Tool = "orbit";
   private readonly viewport: HTMLElement;
   private token: string;
@@ -55,11 +58,13 @@ export class App {
           h("div", {}, "3. Watch the job, then download STEP or IFC"),
           h("div", {}, h("kbd", {}, "?"), " all shortcuts")))),
     );
+    viewport.append(this.legend);
     this.viewport = viewport;
     this.view = new ViewController(this.client, this.viewer, this.picks);
     this.view.onStatus = (s) => this.showStatus(s);
     this.view.onError = (e) => this.error(e);
     this.viewer.onPick = (_hit, local) => this.picked(local);
+    this.viewer.onSolidClick = (guid) => this.selectComponent(guid, false);
     this.datasets = new DatasetsPanel(this.client, () => new Uploader(this.client, browserResumeStore()), {
       open: (d) => void this.open(d),
       notify: (m, k) => this.notify(m, k),
@@ -99,7 +104,11 @@ export class App {
     }
     await Promise.all([this.datasets.refresh(), this.jobs.refresh(), opening]);
     const d = wanted ? this.datasets.dataset(wanted) : undefined;
-    if (d) this.viewerTitle.textContent = d.name;
+    if (d) {
+      this.viewerTitle.textContent = d.name;
+      this.view.setClassScheme(classSchemeOf(d));
+      this.renderLegend();
+    }
   }
 
   private layout(viewport: HTMLElement): HTMLElement {
@@ -156,10 +165,11 @@ export class App {
     }
     layer.setMode(mode);
     this.colorSelect.value = mode;
+    this.renderLegend();
     this.viewer.requestRender();
   }
 
-  private async open(d: Pick<Dataset, "id" | "name">): Promise<void> {
+  private async open(d: Pick<Dataset, "id" | "name"> & { provenance?: Dataset["provenance"] }): Promise<void> {
     this.datasets.select(d.id);
     this.viewport.classList.add("has-cloud");
     this.viewerTitle.textContent = d.name;
@@ -169,6 +179,7 @@ export class App {
       for (const option of Array.from(this.colorSelect.options)) option.disabled = !layer.availableModes().includes(option.value as ColorMode);
       this.colorSelect.value = layer.mode;
       this.renderResults();
+      this.renderLegend();
     } catch (e) {
       this.error(e as Error);
     }
@@ -224,16 +235,49 @@ export class App {
   }
 
   private async showResults(job: Job, frame = false): Promise<void> {
-    if (inputDataset(job) !== this.currentDataset()) return;
+    const current = this.currentDataset();
+    // bim_update's components also go over its own classes.ply (design frame).
+    const ownOutput = current !== null && this.datasets.dataset(current)?.provenance?.jobId === job.id;
+    if (inputDataset(job) !== current && !(job.type === JobType.BIM_UPDATE && ownOutput)) return;
     try {
       if (job.type === JobType.FIT_PIPES) await this.view.showFitResults(job);
       else if (job.type === JobType.MEASURE) await this.view.showMeasureResults(job);
+      else if (job.type === JobType.BIM_UPDATE) await this.view.showBimResults(job, inputDataset(job) === current ? "scan" : "design");
       else return;
       if (frame) this.view.frameResults();
       this.renderResults();
+      this.renderLegend();
     } catch (e) {
       this.error(e as Error);
     }
+  }
+
+  // A component chosen in the viewer or the table (null: none); from the
+  // table the camera also goes to it.
+  private selectComponent(guid: string | null, focus: boolean): void {
+    const c = this.view.selectComponent(guid);
+    if (c && focus) this.view.focusComponent(c);
+    this.renderResults();
+  }
+
+  // Colour keys over the viewport: the classes in class mode, the deviation
+  // bands while bim_update results are drawn.
+  private renderLegend(): void {
+    clear(this.legend);
+    const layer = this.view.layer;
+    const item = (css: string, text: string, extra = "") => h("div", { class: "legend-item" }, h("span", { class: `legend-swatch${extra}`, style: `background:${css};border-color:${css}` }), text);
+    if (layer && layer.mode === "class") {
+      const box = h("div", { class: "legend-box", "data-testid": "class-legend" }, h("div", { class: "legend-title" }, layer.classScheme === "mep" ? "Scan classes" : "Classes"));
+      for (const e of classLegend(layer.classScheme)) box.append(item(e.css, e.name));
+      this.legend.append(box);
+    }
+    if (this.view.results?.bim) {
+      const box = h("div", { class: "legend-box", "data-testid": "deviation-legend" }, h("div", { class: "legend-title" }, "Deviation"));
+      for (const b of DEVIATION_BANDS) box.append(item(hexCss(b.color), b.label));
+      box.append(item(hexCss(MISSING_COLOR), "missing (design)", " wire"), item(hexCss(EXTRA_COLOR), "extra (not in design)"));
+      this.legend.append(box);
+    }
+    this.legend.style.display = this.legend.childElementCount ? "" : "none";
   }
 
   private renderResults(): void {
@@ -241,6 +285,10 @@ export class App {
     const r = this.view.results;
     if (!r) {
       this.resultsBox.append(h("div", { class: "empty" }, "Fitted pipes appear here and on the points when a job finishes."));
+      return;
+    }
+    if (r.bim) {
+      this.renderBimResults(r.bim.report.components, r.bim.report.summary, r.bim.selected, r.jobId);
       return;
     }
     if (r.dimensions.length || r.edges) {
@@ -257,6 +305,46 @@ export class App {
       );
     }
     this.resultsBox.append(table, h("div", { class: "id" }, `from ${r.jobId}`));
+  }
+
+  // bim_update: the counts, the selected component (design vs as built),
+  // and every component in a table sortable by deviation (or status, type).
+  private renderBimResults(components: BimComponent[], summary: { confirmed: number; corrected: number; missing: number; extra: number; meanDeviation: number | null; maxDeviation: number | null }, selected: string | null, jobId: string): void {
+    const counts = h("div", { class: "bim-counts" });
+    for (const k of ["confirmed", "corrected", "missing", "extra"] as const) counts.append(h("span", { class: `bim-status ${k}`, "data-testid": `bim-count-${k}` }, `${summary[k]} ${k}`));
+    this.resultsBox.append(counts, h("div", { class: "row-dim" }, `mean ${deviationText(summary.meanDeviation)} · max ${deviationText(summary.maxDeviation)}`));
+    const chosen = components.find((c) => c.guid === selected);
+    if (chosen) this.resultsBox.append(this.componentCard(chosen));
+    const head = (key: BimSortKey, label: string) => {
+      const active = this.bimSort.key === key;
+      const th = h("th", { class: `sortable${active ? " active" : ""}`, "data-testid": `sort-${key}`, title: "Sort" }, label, active ? (this.bimSort.descending ? " ▾" : " ▴") : "");
+      th.addEventListener("click", () => {
+        this.bimSort = { key, descending: active ? !this.bimSort.descending : key === "deviation" };
+        this.renderResults();
+      });
+      return th;
+    };
+    const table = h("table", { class: "result-table bim-table" }, h("tr", {}, head("guid", "Component"), head("type", "Type"), head("status", "Status"), head("deviation", "Dev.")));
+    for (const c of sortComponents(components, this.bimSort.key, this.bimSort.descending)) {
+      const row = h("tr", { class: c.guid === selected ? "selected" : "", "data-testid": "bim-row", "data-guid": c.guid, "data-status": c.status, "data-deviation": c.deviation ?? "" },
+        h("td", { class: "ellipsis", title: c.guid }, c.name || c.guid), h("td", {}, typeLabel(c)), h("td", {}, h("span", { class: `bim-status ${c.status}` }, c.status)), h("td", { class: "mono num" }, deviationText(c.deviation)));
+      row.addEventListener("click", () => this.selectComponent(c.guid === selected ? null : c.guid, c.guid !== selected));
+      table.append(row);
+    }
+    this.resultsBox.append(table, h("div", { class: "id" }, `from ${jobId}`));
+  }
+
+  private componentCard(c: BimComponent): HTMLElement {
+    const lines = (title: string, text: string[]) => h("div", { class: "card-geom" }, h("div", { class: "card-label" }, title), ...text.map((t) => h("div", { class: "mono" }, t)));
+    const flags = [c.inferred ? "position inferred from neighbours" : "", c.sizeDiffers ? "size differs from design" : "", c.corrections ? `${c.corrections} correction(s) from design priors` : ""].filter(Boolean);
+    return h("div", { class: "component-card", "data-testid": "component-card" },
+      h("div", { class: "card-head" }, h("b", {}, c.name || typeLabel(c)), h("span", { class: `bim-status ${c.status}` }, c.status)),
+      h("div", { class: "mono id", "data-testid": "component-guid" }, c.guid),
+      h("div", {}, `${typeLabel(c)} · deviation `, h("b", { "data-testid": "component-deviation" }, deviationText(c.deviation)), c.confidence !== null && c.status !== "missing" && c.status !== "extra" ? ` · match ${(c.confidence * 100).toFixed(0)} %` : ""),
+      lines("Design", geometryLines(c.design)),
+      lines("As built", geometryLines(c.asBuilt)),
+      flags.length ? h("div", { class: "row-dim" }, flags.join(" · ")) : null,
+    );
   }
 
   private showStatus(s: ViewStatus | null): void {
@@ -344,7 +432,14 @@ export class App {
   private exposeTestHooks(): void {
     (window as unknown as { __asbuilt: unknown }).__asbuilt = {
       status: () => this.view.status && { ...this.view.status, loadedPoints: this.view.loader?.loadedPoints ?? 0, loadedTiles: this.view.loader?.loaded.size ?? 0 },
-      results: () => this.view.results && { ...this.view.results, cylinders: this.viewer.cylinderCount },
+      results: () => this.view.results && { ...this.view.results, bim: undefined, components: this.view.results.bim?.report.components.length ?? 0, selected: this.view.results.bim?.selected ?? null, cylinders: this.viewer.cylinderCount, solids: this.viewer.solidCount },
+      // Where a drawn bim_update component is on the page (a test clicks there).
+      componentOnPage: (guid: string) => {
+        const s = this.viewer.solidScreenPosition(guid);
+        if (!s) return null;
+        const rect = this.viewer.renderer.domElement.getBoundingClientRect();
+        return { x: rect.left + s.x, y: rect.top + s.y };
+      },
       picks: () => this.picks.objects.map((o) => ({ id: o.id, picks: o.picks.map((p) => p.global) })),
       origin: () => this.view.origin,
       projectGlobal: (g: Vec3) => {

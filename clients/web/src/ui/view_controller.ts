@@ -9,6 +9,9 @@ import type { Viewer } from "../viewer/viewer";
 import type { PickGroups } from "../picks/pick_groups";
 import { isRefused, parseFitReport, sizeLabel, type PipeResult } from "../results/fit_report";
 import { dimensionText, parseMeasureReport } from "../results/measure_report";
+import { applyTransform, deviationText, invertRigid, parseBimReport, typeLabel, type BimComponent, type BimReport } from "../results/bim_report";
+import { componentCentre, componentSolid } from "../results/bim_solids";
+import { classSchemeOf, type ClassScheme } from "../viewer/colors";
 import { escapeHtml } from "./dom";
 import { objectColor } from "./picks_panel";
 
@@ -34,7 +37,13 @@ export interface DrawnResult {
   pipes: { id: string; size: string | null; radius: number | null; verdict: string }[];
   dimensions: { name: string; text: string }[];
   edges: number;
+  bim?: { report: BimReport; frame: BimFrame; selected: string | null };
 }
+
+// Where bim_update's design-frame geometry is drawn: over the scan it
+// registered (through the inverse of scan_to_design), or over its own
+// classes.ply, which is in the design's frame already.
+export type BimFrame = "scan" | "design";
 
 export class ViewController {
   loader: LodLoader | null = null;
@@ -66,7 +75,7 @@ export class ViewController {
     return this.loader?.index ? this.loader.origin : [0, 0, 0];
   }
 
-  async open(dataset: Pick<Dataset, "id" | "name">): Promise<void> {
+  async open(dataset: Pick<Dataset, "id" | "name"> & { provenance?: Dataset["provenance"] }): Promise<void> {
     this.close();
     this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false, budgetCapped: false };
     this.onStatus(this.status);
@@ -81,6 +90,7 @@ export class ViewController {
     const min: Vec3 = [b.min!.x - origin[0], b.min!.y - origin[1], b.min!.z - origin[2]];
     const max: Vec3 = [b.max!.x - origin[0], b.max!.y - origin[1], b.max!.z - origin[2]];
     this.layer = new PointLayer([min[2], max[2]], index.channels);
+    this.layer.setClassScheme(classSchemeOf(dataset));
     this.viewer.setLayer(this.layer);
     this.viewer.frame(min, max);
     Object.assign(this.status, { totalPoints: index.pointCount, tiles: index.tiles.length, indexMs: performance.now() - this.status.openedAt, builtNow: index.builtNow });
@@ -100,6 +110,12 @@ export class ViewController {
     this.measuredPoints = [];
     this.viewer.clearResults();
     this.picks.clear();
+  }
+
+  // The palette of the class mode, once the dataset's provenance is known.
+  setClassScheme(scheme: ClassScheme): void {
+    this.layer?.setClassScheme(scheme);
+    this.viewer.requestRender();
   }
 
   frameAll(): void {
@@ -207,6 +223,56 @@ export class ViewController {
       dimensions: m.dimensions.map((d) => ({ name: d.name, text: dimensionText(d.value, d.unit, d.uncertainty) })),
       edges: m.edges.length,
     };
+  }
+
+  // Draws a finished bim_update job's components over the cloud, coloured
+  // by deviation (missing ones as grey wireframes at their design place,
+  // extra ones magenta); a click on one selects it (selectComponent).
+  async showBimResults(job: Job, frame: BimFrame): Promise<void> {
+    if (!job.artifacts.some((a) => a.name === "report.json")) return;
+    const bytes = await this.client.downloadArtifact(job.id, "report.json");
+    const report = parseBimReport(new TextDecoder().decode(bytes));
+    this.viewer.clearResults();
+    this.shownPipes = [];
+    const toLocal = this.bimToLocal(report, frame);
+    const points: Vec3[] = [];
+    for (const c of report.components) {
+      const d = componentSolid(c, toLocal);
+      this.viewer.addSolid(c.guid, d.solid, d.color, d.wireframe);
+      points.push(componentCentre(c, toLocal));
+    }
+    this.measuredPoints = points;
+    this.results = { jobId: job.id, pipes: [], dimensions: [], edges: 0, bim: { report, frame, selected: null } };
+  }
+
+  private bimToLocal(report: BimReport, frame: BimFrame): (design: Vec3) => Vec3 {
+    const designToScan = frame === "scan" ? invertRigid(report.scanToDesign) : null;
+    return (g: Vec3) => this.toLocal(designToScan ? applyTransform(designToScan, g) : g);
+  }
+
+  // Selects one drawn component (null: none): highlighted, labelled with
+  // its guid, status and deviation.
+  selectComponent(guid: string | null): BimComponent | null {
+    const bim = this.results?.bim;
+    if (!bim) return null;
+    const c = guid ? bim.report.components.find((k) => k.guid === guid) ?? null : null;
+    bim.selected = c?.guid ?? null;
+    this.viewer.highlightSolid(bim.selected);
+    this.viewer.clearLabels("bim-label");
+    if (c) {
+      const at = componentCentre(c, this.bimToLocal(bim.report, bim.frame));
+      const status = `<span class="bim-status ${c.status}">${c.status}</span>`;
+      this.viewer.addLabel(at, `<b>${escapeHtml(c.name || c.guid)}</b> ${escapeHtml(typeLabel(c))} ${status} ${escapeHtml(deviationText(c.deviation))}`, "result-label bim-label");
+    }
+    return c;
+  }
+
+  // Brings one component into view (2 m around it).
+  focusComponent(c: BimComponent): void {
+    const bim = this.results?.bim;
+    if (!bim) return;
+    const m = componentCentre(c, this.bimToLocal(bim.report, bim.frame));
+    this.viewer.frame([m[0] - 1, m[1] - 1, m[2] - 1], [m[0] + 1, m[1] + 1, m[2] + 1]);
   }
 
   // Frames the fitted cylinders (and refused picks) of the shown results.

@@ -2,7 +2,7 @@
 // part), coloured by the chosen mode.
 import * as THREE from "three";
 import type { Vec3 } from "../api/client";
-import { classColor, ramp, segmentColor, type ColorMode } from "./colors";
+import { classColor, ramp, segmentColor, type ClassScheme, type ColorMode } from "./colors";
 import type { TilePart } from "./lod_loader";
 import type { PickablePoints } from "./picking";
 
@@ -32,6 +32,7 @@ export class PointLayer {
   private readonly parts: LoadedPart[] = [];
   private readonly material: THREE.PointsMaterial;
   private mode_: ColorMode = "height";
+  private scheme_: ClassScheme = "synth";
 
   constructor(
     private readonly heightRange: [number, number], // local z
@@ -83,6 +84,16 @@ export class PointLayer {
     this.parts.push({ part, geometry, colors });
   }
 
+  get classScheme(): ClassScheme {
+    return this.scheme_;
+  }
+
+  // What the labels mean (the palette of the class mode).
+  setClassScheme(scheme: ClassScheme): void {
+    this.scheme_ = scheme;
+    if (this.mode_ === "class") this.setMode("class");
+  }
+
   setMode(mode: ColorMode): void {
     this.mode_ = this.availableModes().includes(mode) ? mode : "height";
     for (const p of this.parts) {
@@ -111,7 +122,7 @@ export class PointLayer {
           segmentColor(part.objectIds![i], out, at);
           break;
         case "class":
-          classColor(part.labels![i], out, at);
+          classColor(part.labels![i], out, at, this.scheme_);
           break;
         default:
           ramp((part.positions[at + 2] - z0) / span, out, at);

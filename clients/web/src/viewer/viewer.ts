@@ -6,6 +6,7 @@ import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import type { Vec3 } from "../api/client";
 import type { CameraView } from "./lod_loader";
+import { layoutLabels, type LabelBox } from "./label_layout";
 import { pickPoint, projectToScreen, type PickHit } from "./picking";
 import type { PointLayer } from "./point_layer";
 
@@ -15,6 +16,15 @@ interface Label {
   anchor: Vec3;
   element: HTMLElement;
 }
+
+// A component drawn over the points (bim_update): its axis or centre and
+// section in the local frame.
+export type Solid =
+  | { kind: "cylinder"; start: Vec3; end: Vec3; radius: number }
+  | { kind: "box"; start: Vec3; end: Vec3; width: number; height: number }  // width horizontal, height vertical
+  | { kind: "sphere"; centre: Vec3; radius: number };
+
+const SVG_NS = "http://www.w3.org/2000/svg";
 
 export class Viewer {
   readonly renderer: THREE.WebGLRenderer;
@@ -26,12 +36,16 @@ export class Viewer {
   private readonly results = new THREE.Group();
   private readonly labels: Label[] = [];
   private readonly labelLayer: HTMLElement;
+  private readonly leaders: SVGSVGElement;
+  private readonly solids = new Map<string, THREE.Object3D[]>();  // by id: what a click selects
+  private highlighted: string | null = null;
   private renderQueued = false;
   private down: { x: number; y: number } | null = null;
   picking = false;
   onPick: (hit: PickHit, local: Vec3) => void = () => {};
   onCameraChange: () => void = () => {};
   onRender: () => void = () => {};
+  onSolidClick: (id: string | null) => void = () => {};
 
   constructor(private readonly container: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -40,6 +54,9 @@ export class Viewer {
     container.appendChild(this.renderer.domElement);
     this.labelLayer = document.createElement("div");
     this.labelLayer.className = "label-layer";
+    this.leaders = document.createElementNS(SVG_NS, "svg");
+    this.leaders.setAttribute("class", "label-leaders");
+    this.labelLayer.appendChild(this.leaders);
     container.appendChild(this.labelLayer);
     this.camera.up.set(0, 0, 1);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
@@ -145,11 +162,34 @@ export class Viewer {
   private pointerUp(e: PointerEvent): void {
     const down = this.down;
     this.down = null;
-    if (!this.picking || !this.layer || e.button !== 0 || !down) return;
+    if (!this.layer || e.button !== 0 || !down) return;
     if (Math.hypot(e.clientX - down.x, e.clientY - down.y) > 4) return; // a drag orbits, not picks
     const rect = this.renderer.domElement.getBoundingClientRect();
+    if (!this.picking) {
+      if (this.solids.size) this.onSolidClick(this.solidAt(e.clientX - rect.left, e.clientY - rect.top));
+      return;
+    }
     const hit = this.pickAt(e.clientX - rect.left, e.clientY - rect.top);
     if (hit) this.onPick(hit, hit.local);
+  }
+
+  // The id of the nearest drawn component under a canvas position, or null.
+  solidAt(x: number, y: number): string | null {
+    const { width, height } = this.size;
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(new THREE.Vector2((x / width) * 2 - 1, 1 - (y / height) * 2), this.camera);
+    const meshes: THREE.Object3D[] = [];
+    for (const objects of this.solids.values()) meshes.push(...objects.filter((o) => (o as THREE.Mesh).isMesh));
+    const hit = ray.intersectObjects(meshes, false)[0];
+    return (hit?.object.userData.solidId as string | undefined) ?? null;
+  }
+
+  // Where a drawn component's first mesh is on the page (tests click there).
+  solidScreenPosition(id: string): { x: number; y: number } | null {
+    const mesh = this.solids.get(id)?.[0];
+    if (!mesh) return null;
+    const p = mesh.position;
+    return this.project([p.x, p.y, p.z]);
   }
 
   pickAt(x: number, y: number): PickHit | null {
@@ -182,19 +222,42 @@ export class Viewer {
     return element;
   }
 
+  // Labels follow their anchors; close ones (two pipes a few cm apart) are
+  // moved apart by layoutLabels, result labels first, with a leader line
+  // from the anchor to a moved label.
   private placeLabels(): void {
     const { width, height } = this.size;
     const vp = this.viewProjection();
+    const shown: { label: Label; anchor: { x: number; y: number }; box: LabelBox; dx: number; dy: number }[] = [];
     for (const l of this.labels) {
       const s = projectToScreen(vp, width, height, l.anchor);
-      const shown = s !== null && s.x >= 0 && s.y >= 0 && s.x <= width && s.y <= height;
-      l.element.style.display = shown ? "" : "none";
-      // Kept inside the view: a label whose anchor is near the right edge shifts left.
-      if (s) l.element.style.transform = `translate(${Math.round(Math.min(s.x, width - l.element.offsetWidth - 12))}px, ${Math.round(s.y)}px)`;
+      const visible = s !== null && s.x >= 0 && s.y >= 0 && s.x <= width && s.y <= height;
+      l.element.style.display = visible ? "" : "none";
+      if (!visible || !s) continue;
+      // The CSS margin puts the label up and right of its anchor.
+      const style = getComputedStyle(l.element);
+      const dx = parseFloat(style.marginLeft) || 0, dy = parseFloat(style.marginTop) || 0;
+      shown.push({ label: l, anchor: s, box: { x: s.x + dx, y: s.y + dy, width: l.element.offsetWidth, height: l.element.offsetHeight }, dx, dy });
     }
+    const priority = (l: Label) => (l.element.classList.contains("result-label") ? 0 : 1);
+    shown.sort((a, b) => priority(a.label) - priority(b.label));
+    const placed = layoutLabels(shown.map((v) => v.box), { width, height });
+    while (this.leaders.firstChild) this.leaders.firstChild.remove();
+    shown.forEach((v, i) => {
+      const p = placed[i];
+      v.label.element.style.transform = `translate(${Math.round(p.x - v.dx)}px, ${Math.round(p.y - v.dy)}px)`;
+      if (!p.moved) return;
+      const line = document.createElementNS(SVG_NS, "line");
+      const toY = p.y + v.box.height / 2;
+      line.setAttribute("x1", String(v.anchor.x));
+      line.setAttribute("y1", String(v.anchor.y));
+      line.setAttribute("x2", String(Math.max(p.x, Math.min(v.anchor.x, p.x + v.box.width))));
+      line.setAttribute("y2", String(toY < v.anchor.y ? p.y + v.box.height : p.y));
+      this.leaders.appendChild(line);
+    });
   }
 
-  private clearLabels(className: string): void {
+  clearLabels(className: string): void {
     for (let i = this.labels.length - 1; i >= 0; i--) {
       if (this.labels[i].element.classList.contains(className)) {
         this.labels[i].element.remove();
@@ -232,8 +295,60 @@ export class Viewer {
 
   clearResults(): void {
     disposeChildren(this.results);
+    this.solids.clear();
+    this.highlighted = null;
     this.clearLabels("result-label");
     this.requestRender();
+  }
+
+  // A component over the points, clickable by `id`: translucent and lit, or
+  // a wireframe (a missing component at its design place).
+  addSolid(id: string, solid: Solid, color: number, wireframe: boolean): void {
+    const geometry = solidGeometry(solid);
+    if (!geometry) return;
+    const material = wireframe
+      ? new THREE.MeshBasicMaterial({ color, wireframe: true, transparent: true, opacity: 0.9, depthTest: false })
+      : new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.7, side: THREE.DoubleSide, depthWrite: false, depthTest: false });
+    const mesh = new THREE.Mesh(geometry, material);
+    placeSolid(mesh, solid);
+    mesh.userData.solidId = id;
+    mesh.renderOrder = wireframe ? 6 : 5;
+    const objects: THREE.Object3D[] = [mesh];
+    if (!wireframe) {
+      const edges = new THREE.LineSegments(
+        new THREE.EdgesGeometry(geometry, 30),
+        new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.35, depthTest: false }),
+      );
+      edges.position.copy(mesh.position);
+      edges.quaternion.copy(mesh.quaternion);
+      edges.renderOrder = 6;
+      objects.push(edges);
+    }
+    this.results.add(...objects);
+    this.solids.set(id, objects);
+    this.requestRender();
+  }
+
+  // The selected component stands out (opaque, white edges); the others fade.
+  highlightSolid(id: string | null): void {
+    this.highlighted = id;
+    for (const [key, objects] of this.solids) {
+      for (const o of objects) {
+        const m = (o as THREE.Mesh).material as THREE.MeshBasicMaterial;
+        const isMesh = (o as THREE.Mesh).isMesh;
+        const base = isMesh ? (m.wireframe ? 0.9 : 0.7) : 0.35;
+        m.opacity = id === null ? base : key === id ? (isMesh ? 0.95 : 1) : base * 0.45;
+      }
+    }
+    this.requestRender();
+  }
+
+  get highlightedSolid(): string | null {
+    return this.highlighted;
+  }
+
+  get solidCount(): number {
+    return this.solids.size;
   }
 
   // A measured edge over the points; dashed when its length is a lower bound.
@@ -273,6 +388,39 @@ export class Viewer {
     this.results.add(mesh, edges);
     this.requestRender();
   }
+}
+
+const SEGMENTS = 32;
+
+function solidGeometry(solid: Solid): THREE.BufferGeometry | null {
+  if (solid.kind === "sphere") return solid.radius > 0 ? new THREE.SphereGeometry(solid.radius, 20, 14) : null;
+  const length = new THREE.Vector3(...solid.start).distanceTo(new THREE.Vector3(...solid.end));
+  if (!(length > 0)) return null;
+  if (solid.kind === "cylinder") return solid.radius > 0 ? new THREE.CylinderGeometry(solid.radius, solid.radius, length, SEGMENTS, 1, true) : null;
+  // Box: x = width, y = the axis, z = height (placeSolid turns y onto the axis).
+  return solid.width > 0 && solid.height > 0 ? new THREE.BoxGeometry(solid.width, length, solid.height) : null;
+}
+
+// Moves a geometry built around the origin along +y onto the solid's axis.
+// A box keeps its width horizontal (its height vertical); a vertical duct
+// has its width along x.
+function placeSolid(mesh: THREE.Object3D, solid: Solid): void {
+  if (solid.kind === "sphere") {
+    mesh.position.set(...solid.centre);
+    return;
+  }
+  const a = new THREE.Vector3(...solid.start);
+  const b = new THREE.Vector3(...solid.end);
+  const axis = b.clone().sub(a).normalize();
+  mesh.position.copy(a).add(b).multiplyScalar(0.5);
+  if (solid.kind === "cylinder") {
+    mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), axis);
+    return;
+  }
+  const up = new THREE.Vector3(0, 0, 1);
+  const across = Math.abs(axis.z) < 0.9 ? up.clone().cross(axis).normalize() : new THREE.Vector3(1, 0, 0).sub(axis.clone().multiplyScalar(axis.x)).normalize();
+  const vertical = across.clone().cross(axis);  // right-handed: (across, axis, vertical)
+  mesh.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(across, axis, vertical));
 }
 
 function disposeChildren(group: THREE.Group): void {
