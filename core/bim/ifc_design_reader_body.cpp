@@ -19,6 +19,16 @@ struct Profile {
   double area = 0.0;
 };
 
+// A mapped item's operator may scale (uniformly, as far as sizes go).
+double ScaleOf(const Eigen::Affine3d& t) { return t.linear().col(0).norm(); }
+
+DesignSection Scaled(DesignSection s, double f) {
+  s.radius *= f;
+  s.width *= f;
+  s.height *= f;
+  return s;
+}
+
 bool IsOneOf(const std::string& type, std::initializer_list<std::string_view> names) {
   for (std::string_view n : names)
     if (type == n) return true;
@@ -206,8 +216,8 @@ class BodyWalker {
     BodyExtrusion e;
     e.start = solid * profile->centre;
     e.end = solid * (profile->centre + step);
-    e.section = profile->section;
-    e.area = profile->area;
+    e.section = Scaled(profile->section, ScaleOf(solid));
+    e.area = profile->area * ScaleOf(solid) * ScaleOf(solid);
     e.width_axis = (solid.linear() * profile->x_axis).normalized();
     if (e.section.shape == SectionShape::kRectangular) OrientWidthHorizontally(e, solid.linear() * step);
     for (const Eigen::Vector3d& q : profile->outline) {
@@ -271,8 +281,8 @@ class BodyWalker {
     r.end = solid * c1;
     const Eigen::Vector3d foot = *a0 + (c0 - *a0).dot(u) * u;  // the bend's centre on the axis
     r.corner = solid * TangentCorner(c0, t0, c1, t1, foot, bend_radius, theta, u, r0);
-    r.section = profile->section;
-    r.bend_radius = bend_radius;
+    r.section = Scaled(profile->section, ScaleOf(solid));
+    r.bend_radius = bend_radius * ScaleOf(solid);
     r.angle = std::abs(theta);
     for (int k = 0; k <= 8; ++k) {
       const Eigen::AngleAxisd step(theta * k / 8, u);
@@ -315,8 +325,8 @@ class BodyWalker {
     e.start = pts[0];
     e.end = pts[1];
     e.section.shape = SectionShape::kRound;
-    e.section.radius = *radius;
-    e.area = 4 * *radius * *radius;
+    e.section.radius = *radius * ScaleOf(t);
+    e.area = 4 * e.section.radius * e.section.radius;
     out_.extrusions.push_back(e);
     return Status::Ok();
   }

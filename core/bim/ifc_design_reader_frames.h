@@ -38,6 +38,8 @@ class IfcModelView {
   double length_unit_m() const { return length_unit_; }
   double angle_unit_rad() const { return angle_unit_; }
   bool georeferenced() const { return georeferenced_; }
+  // Model (engineering) frame -> global: the map conversion, else identity.
+  const Eigen::Affine3d& map() const { return map_; }
 
   // IfcCartesianPoint in metres (2D points get z = 0); IfcDirection unit vector.
   Result<Eigen::Vector3d> Point(int64_t id) const;

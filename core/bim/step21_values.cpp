@@ -299,6 +299,38 @@ class ValueParser {
 
 }  // namespace
 
+std::vector<std::string_view> SplitStepArguments(std::string_view args) {
+  std::vector<std::string_view> parts;
+  if (args.find_first_not_of(" \t\r\n") == std::string_view::npos) return parts;
+  int depth = 0;
+  size_t start = 0;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const char c = args[i];
+    if (c == '\'') {
+      for (++i; i < args.size(); ++i) {
+        if (args[i] != '\'') continue;
+        if (i + 1 < args.size() && args[i + 1] == '\'') { ++i; continue; }
+        break;
+      }
+    } else if (c == '"') {
+      const size_t close = args.find('"', i + 1);
+      i = close == std::string_view::npos ? args.size() : close;
+    } else if (c == '/' && i + 1 < args.size() && args[i + 1] == '*') {
+      const size_t close = args.find("*/", i + 2);
+      i = close == std::string_view::npos ? args.size() : close + 1;
+    } else if (c == '(') {
+      ++depth;
+    } else if (c == ')') {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      parts.push_back(args.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  parts.push_back(args.substr(start));
+  return parts;
+}
+
 Result<std::vector<StepValue>> ParseStepArguments(std::string_view args, size_t base_offset) {
   return ValueParser(args, base_offset).ParseAll();
 }

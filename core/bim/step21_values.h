@@ -35,6 +35,11 @@ struct StepValue {
 // `base_offset`, for messages that point into the file).
 Result<std::vector<StepValue>> ParseStepArguments(std::string_view args, size_t base_offset = 0);
 
+// The raw text of each top-level argument (spaces kept), so a writer can
+// replace some arguments of an instance and copy the others exactly. Expects
+// argument text that ParseStepArguments accepts.
+std::vector<std::string_view> SplitStepArguments(std::string_view args);
+
 // The UTF-8 text of a STEP string literal's contents (without the quotes):
 // '' and \\ unescaped; \X\hh (ISO 8859-1), \X2\...\X0\ (UTF-16),
 // \X4\...\X0\ (UTF-32), \S\c (8859 upper half) decoded; \P.\ code page

@@ -66,3 +66,27 @@ TEST(Step21Values, RejectsMalformedValuesWithOffsets) {
 
 }  // namespace
 }  // namespace asbuilt::bim
+
+namespace asbuilt::bim {
+namespace {
+
+TEST(Step21Values, SplitsTopLevelArgumentsKeepingTheirText) {
+  const std::string args = "'a,''b', (1,(2,3)) ,$,\"0F\",IFCLABEL('x,y'), /* c,d */ #5";
+  const std::vector<std::string_view> parts = SplitStepArguments(args);
+  ASSERT_EQ(parts.size(), 6u);
+  EXPECT_EQ(parts[0], "'a,''b'");
+  EXPECT_EQ(parts[1], " (1,(2,3)) ");
+  EXPECT_EQ(parts[2], "$");
+  EXPECT_EQ(parts[4], "IFCLABEL('x,y')");
+  EXPECT_EQ(parts[5], " /* c,d */ #5");
+  std::string joined;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) joined += ',';
+    joined += parts[i];
+  }
+  EXPECT_EQ(joined, args);
+  EXPECT_TRUE(SplitStepArguments("  ").empty());
+}
+
+}  // namespace
+}  // namespace asbuilt::bim
