@@ -7,8 +7,12 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features sample_c
 asbuilt_module(registration
   DEPS asbuilt::common asbuilt::cloud asbuilt::bim Eigen3::Eigen
   PRIVATE_DEPS asbuilt::geometry nanoflann::nanoflann fmt::fmt ${PCL_LIBRARIES}
-  TEST_DEPS asbuilt::synth)
+)
 if(TARGET asbuilt_registration AND NOT "${PCL_INCLUDE_DIRS}" STREQUAL "")
   target_include_directories(asbuilt_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(asbuilt_registration PRIVATE ${PCL_DEFINITIONS})
 endif()
+# GCC 12 -O3 reports -Warray-bounds inside Eigen's umeyama (float, 3 x N),
+# which PCL's SVD estimation instantiates in this file: a false positive on
+# SSE loads of a 12-byte vector (see docs/bim-registration.md).
+set_source_files_properties(ransac_prerejective.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

@@ -1,0 +1,324 @@
+#include "core/registration/scan_registration.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "core/geometry/voxel_downsample.h"
+#include "core/registration/design_sampling.h"
+#include "core/registration/fast_global_registration.h"
+#include "core/registration/feature_matching.h"
+#include "core/registration/fpfh_features.h"
+#include "core/registration/point_to_plane_icp.h"
+#include "core/registration/ransac_prerejective.h"
+#include "core/registration/registration_options.h"
+
+namespace asbuilt::registration {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The scan's finite points in a local frame centred on their centroid.
+struct LocalScan {
+  PointCloud cloud;
+  size_t skipped = 0;
+};
+
+Result<LocalScan> PrepareScan(const PointCloud& scan) {
+  if (scan.empty()) return MakeError(ErrorCode::kInvalidData, "registration: the scan is empty");
+  LocalScan out;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  size_t finite = 0;
+  for (const Eigen::Vector3f& p : scan.positions()) {
+    if (p.allFinite()) {
+      sum += p.cast<double>();
+      ++finite;
+    }
+  }
+  out.skipped = scan.size() - finite;
+  if (finite == 0) {
+    return MakeError(ErrorCode::kInvalidData,
+                     fmt::format("registration: none of the scan's {} points is finite", scan.size()));
+  }
+  const Eigen::Vector3d centre = scan.origin() + sum / static_cast<double>(finite);
+  out.cloud = PointCloud(centre);
+  out.cloud.positions().reserve(finite);
+  const Eigen::Vector3d shift = scan.origin() - centre;
+  for (const Eigen::Vector3f& p : scan.positions()) {
+    if (p.allFinite()) out.cloud.positions().push_back((shift + p.cast<double>()).cast<float>());
+  }
+  return out;
+}
+
+// Local (scan frame -> design frame) from global, and back.
+Eigen::Isometry3d ToLocal(const Eigen::Isometry3d& global, const Eigen::Vector3d& scan_origin,
+                          const Eigen::Vector3d& design_origin) {
+  return Eigen::Translation3d(-design_origin) * global * Eigen::Translation3d(scan_origin);
+}
+Eigen::Isometry3d ToGlobal(const Eigen::Isometry3d& local, const Eigen::Vector3d& scan_origin,
+                           const Eigen::Vector3d& design_origin) {
+  return Eigen::Translation3d(design_origin) * local * Eigen::Translation3d(-scan_origin);
+}
+
+Result<std::vector<Eigen::Vector3d>> IcpSource(const PointCloud& local_scan, const RegistrationOptions& options,
+                                               const Progress& progress) {
+  auto voxels = VoxelDownsample(local_scan, VoxelOptions{options.icp_voxel_size}, progress);
+  if (!voxels.ok()) return voxels.error();
+  const size_t n = voxels->size();
+  const size_t keep = std::min(n, options.max_icp_points);
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(keep);
+  for (size_t k = 0; k < keep; ++k) points.push_back(voxels->positions()[k * n / keep].cast<double>());
+  return points;
+}
+
+Error NoOverlap(const AlignmentQuality& q, double min_fraction) {
+  return MakeError(ErrorCode::kFailedPrecondition,
+                   fmt::format("scan does not overlap the design: {:.1f} % of points within {} m of its structure "
+                               "(at least {:.1f} % needed)",
+                               100.0 * q.fitness, q.distance, 100.0 * min_fraction));
+}
+
+RegistrationStep StepFrom(std::string method, const AlignmentQuality& q, int iterations, double seconds) {
+  RegistrationStep s;
+  s.method = std::move(method);
+  s.rmse = q.rmse;
+  s.fitness = q.fitness;
+  s.correspondences = q.correspondences;
+  s.distance = q.distance;
+  s.iterations = iterations;
+  s.seconds = seconds;
+  return s;
+}
+
+// The design's coarse target: structure (+ MEP) samples at the feature voxel.
+Result<PointCloud> CoarseTarget(const bim::DesignModel& design, const Eigen::Vector3d& origin, double voxel,
+                                bool with_mep, size_t& mep_points) {
+  DesignSamplingOptions sampling;
+  sampling.spacing = 0.5 * voxel;
+  sampling.origin = origin;
+  auto target = SampleStructure(design, sampling);
+  if (!target.ok()) return target.error();
+  mep_points = 0;
+  if (with_mep && !design.components.empty()) {
+    auto mep = SampleMepComponents(design, sampling);
+    if (!mep.ok()) return mep.error();
+    mep_points = mep->size();
+    for (size_t i = 0; i < mep->size(); ++i) {
+      target->positions().push_back(mep->positions()[i]);
+      target->normals().push_back(mep->normals()[i]);
+      target->object_ids().push_back(-1);
+      target->labels().push_back(-1);
+    }
+  }
+  return target;
+}
+
+// The feature voxel: the option, or 5 cm grown until the scan's voxels fit
+// max_feature_points (a surface's voxel count falls with the square).
+Result<double> DeriveFeatureVoxel(const PointCloud& local_scan, const RegistrationOptions& options) {
+  if (options.feature_voxel_size > 0.0) return options.feature_voxel_size;
+  double voxel = 0.05;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    auto voxels = VoxelDownsample(local_scan, VoxelOptions{voxel});
+    if (!voxels.ok()) return voxels.error();
+    if (voxels->size() <= options.max_feature_points) break;
+    voxel *= 1.05 * std::sqrt(static_cast<double>(voxels->size()) / options.max_feature_points);
+  }
+  return voxel;
+}
+
+struct CoarseOutcome {
+  Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+  std::string method;
+  int iterations = 0;
+};
+
+Result<CoarseOutcome> RunFgr(const FeatureCloud& scan_fc, const FeatureCloud& design_fc, const ResolvedOptions& r,
+                             double global_distance, RegistrationReport& report, const Progress& progress) {
+  auto mutual = MutualFeatureMatches(scan_fc.features, design_fc.features, progress.Sub(0.0, 0.5));
+  if (!mutual.ok()) return mutual.error();
+  report.feature_matches = mutual->size();
+  TupleOptions tuples;
+  tuples.scale = r.raw.fgr_tuple_scale;
+  tuples.max_tuples = r.raw.fgr_max_tuples;
+  tuples.seed = r.raw.seed;
+  std::vector<Correspondence> kept = TupleTest(*mutual, scan_fc.points, design_fc.points, tuples);
+  report.tuple_matches = kept.size();
+  if (kept.size() < 30) {
+    report.notes.push_back(fmt::format("FGR: only {} tuple-tested matches; used all {} mutual matches", kept.size(),
+                                       mutual->size()));
+    kept = *mutual;
+  }
+  FgrOptions fgr;
+  fgr.iterations = r.global_iterations;
+  fgr.max_correspondence_distance = global_distance;
+  auto result = OptimizeFgr(scan_fc.points, design_fc.points, kept, fgr, progress.Sub(0.5, 1.0));
+  if (!result.ok()) return result.error();
+  report.global_inliers = result->inliers;
+  return CoarseOutcome{result->source_to_target, "fgr (fpfh)", result->iterations};
+}
+
+Result<CoarseOutcome> RunRansac(const FeatureCloud& scan_fc, const FeatureCloud& design_fc,
+                                const ResolvedOptions& r, double global_distance, RegistrationReport& report,
+                                const Progress& progress) {
+  RansacOptions ransac;
+  ransac.iterations = r.global_iterations;
+  ransac.max_correspondence_distance = global_distance;
+  ransac.seed = r.raw.seed;
+  auto result = RansacPrerejective(scan_fc, design_fc, ransac, progress);
+  if (!result.ok()) return result.error();
+  report.global_inliers = result->inliers;
+  return CoarseOutcome{result->source_to_target, "ransac prerejective (fpfh)", r.global_iterations};
+}
+
+// FPFH on both sides, then FGR or RANSAC: the pose in local frames.
+Result<CoarseOutcome> GlobalRegistration(const LocalScan& scan, const bim::DesignModel& design,
+                                         const Eigen::Vector3d& design_origin, const ResolvedOptions& r,
+                                         RegistrationReport& report, const Progress& progress) {
+  const Clock::time_point start = Clock::now();
+  auto voxel = DeriveFeatureVoxel(scan.cloud, r.raw);
+  if (!voxel.ok()) return voxel.error();
+  const FeatureScale scale = ForFeatureVoxel(r.raw, *voxel);
+  report.feature_voxel_size = scale.voxel;
+  FeatureOptions features{scale.voxel, scale.normal_radius, scale.feature_radius, r.raw.threads};
+  auto scan_fc = BuildFeatureCloud(scan.cloud, features, progress.Sub(0.0, 0.4));
+  if (!scan_fc.ok()) return scan_fc.error();
+  auto target = CoarseTarget(design, design_origin, scale.voxel, r.raw.coarse_with_mep, report.design_mep_points);
+  if (!target.ok()) return target.error();
+  auto design_fc = BuildFeatureCloud(*target, features, progress.Sub(0.4, 0.7));
+  if (!design_fc.ok()) return design_fc.error();
+  report.scan_feature_points = scan_fc->points.size();
+  report.design_feature_points = design_fc->points.size();
+  report.seconds_features = SecondsSince(start);
+  if (r.raw.mode == RegistrationMode::kRansacIcp) {
+    return RunRansac(*scan_fc, *design_fc, r, scale.global_distance, report, progress.Sub(0.7, 1.0));
+  }
+  return RunFgr(*scan_fc, *design_fc, r, scale.global_distance, report, progress.Sub(0.7, 1.0));
+}
+
+std::string MethodName(RegistrationMode mode) {
+  switch (mode) {
+    case RegistrationMode::kFgrIcp: return "fgr+icp";
+    case RegistrationMode::kRansacIcp: return "ransac+icp";
+    case RegistrationMode::kIcpOnly: return "icp";
+    case RegistrationMode::kNone: return "none";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string_view RegistrationModeName(RegistrationMode mode) {
+  switch (mode) {
+    case RegistrationMode::kFgrIcp: return "fgr_icp";
+    case RegistrationMode::kRansacIcp: return "ransac_icp";
+    case RegistrationMode::kIcpOnly: return "icp_only";
+    case RegistrationMode::kNone: return "none";
+  }
+  return "unknown";
+}
+
+Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bim::DesignModel& design,
+                                                const RegistrationOptions& options, const Progress& progress) {
+  const Clock::time_point start = Clock::now();
+  auto resolved = ResolveOptions(options);
+  if (!resolved.ok()) return resolved.error();
+  const ResolvedOptions& r = *resolved;
+  auto local_scan = PrepareScan(scan);
+  if (!local_scan.ok()) return local_scan.error();
+  RegistrationReport report;
+  report.mode = options.mode;
+  report.method = MethodName(options.mode);
+  report.scan_points = local_scan->cloud.size();
+  report.skipped_non_finite = local_scan->skipped;
+  if (report.skipped_non_finite > 0) {
+    report.notes.push_back(fmt::format("{} non-finite scan points skipped", report.skipped_non_finite));
+  }
+  if (design.structure.empty()) {
+    if (options.mode != RegistrationMode::kNone) {
+      return MakeError(ErrorCode::kFailedPrecondition,
+                       "registration: the design has no structural elements (walls, columns, beams, slabs) to "
+                       "register the scan to");
+    }
+    report.notes.push_back("the design has no structure: identity kept, not evaluated");
+    report.seconds_total = SecondsSince(start);
+    return report;
+  }
+  const Eigen::Vector3d scan_origin = local_scan->cloud.origin();
+  const Eigen::Vector3d design_origin = DefaultDesignOrigin(design);
+
+  // The ICP target (structure) and source (scan voxels).
+  DesignSamplingOptions sampling;
+  sampling.spacing = options.design_spacing;
+  sampling.origin = design_origin;
+  auto structure = SampleStructure(design, sampling);
+  if (!structure.ok()) return structure.error();
+  report.design_structure_points = structure->size();
+  if (structure->empty()) {
+    return MakeError(ErrorCode::kFailedPrecondition, "registration: the design's structural elements have no surface");
+  }
+  const IcpTarget target(std::move(structure->positions()), std::move(structure->normals()), options.design_spacing);
+  auto source = IcpSource(local_scan->cloud, options, progress.Sub(0.0, 0.05));
+  if (!source.ok()) return source.error();
+  report.icp_points = source->size();
+  report.seconds_prepare = SecondsSince(start);
+
+  // Coarse.
+  const Clock::time_point coarse_start = Clock::now();
+  CoarseOutcome coarse;
+  if (options.mode == RegistrationMode::kFgrIcp || options.mode == RegistrationMode::kRansacIcp) {
+    auto global = GlobalRegistration(*local_scan, design, design_origin, r, report, progress.Sub(0.05, 0.6));
+    if (!global.ok()) return global.error();
+    coarse = std::move(*global);
+  } else {
+    const Eigen::Isometry3d start_pose =
+        options.mode == RegistrationMode::kIcpOnly ? options.initial_scan_to_design : Eigen::Isometry3d::Identity();
+    coarse.local = ToLocal(start_pose, scan_origin, design_origin);
+    coarse.method = options.mode == RegistrationMode::kIcpOnly ? "initial pose" : "identity";
+  }
+  const AlignmentQuality coarse_quality =
+      EvaluateAlignment(*source, target, coarse.local, r.icp_max_distance, options.threads);
+  report.coarse = StepFrom(coarse.method, coarse_quality, coarse.iterations, SecondsSince(coarse_start));
+  if (coarse_quality.fitness < options.min_overlap_fraction || coarse_quality.correspondences < 6) {
+    return NoOverlap(coarse_quality, options.min_overlap_fraction);
+  }
+
+  // Fine.
+  Eigen::Isometry3d local = coarse.local;
+  if (options.mode == RegistrationMode::kNone) {
+    report.fine = StepFrom("none", EvaluateAlignment(*source, target, local, options.icp_min_correspondence_distance,
+                                                     options.threads), 0, 0.0);
+  } else {
+    const Clock::time_point icp_start = Clock::now();
+    IcpOptions icp;
+    icp.max_correspondence_distance = r.icp_max_distance;
+    icp.min_correspondence_distance = options.icp_min_correspondence_distance;
+    icp.max_iterations = r.icp_max_iterations;
+    icp.relative_rmse = r.icp_relative_rmse;
+    icp.threads = options.threads;
+    auto fine = PointToPlaneIcp(*source, target, local, icp, progress.Sub(0.6, 1.0));
+    if (!fine.ok()) return fine.error();
+    local = fine->source_to_target;
+    report.fine = StepFrom("point-to-plane icp", fine->quality, fine->iterations, SecondsSince(icp_start));
+  }
+  if (report.fine.fitness < options.min_overlap_fraction) {
+    AlignmentQuality q;
+    q.fitness = report.fine.fitness;
+    q.distance = report.fine.distance;
+    return NoOverlap(q, options.min_overlap_fraction);
+  }
+  report.scan_to_design = ToGlobal(local, scan_origin, design_origin);
+  report.seconds_total = SecondsSince(start);
+  progress.Update("registration: icp", 1.0);
+  return report;
+}
+
+}  // namespace asbuilt::registration
