@@ -26,6 +26,7 @@
 #include "server/storage/data_directory.h"
 #include "server/storage/sqlite_metadata_store.h"
 #include "server/storage/upload_staging.h"
+#include "server/views/view_prebuilder.h"
 #include "server/views/view_service.h"
 
 namespace asbuilt::app {
@@ -62,6 +63,9 @@ class ServiceStackImpl final : public ServiceStack {
   Status Init() {
     storage::SqliteMetadataStoreOptions store_options;
     store_options.blob_exists = [this](std::string_view sha) { return blobs_.Exists(sha); };
+    store_options.on_dataset_inserted = [this](const storage::DatasetRecord& dataset) {
+      if (prebuilder_) prebuilder_->Enqueue(dataset);
+    };
     auto store = storage::SqliteMetadataStore::Open(dir_->database_path(), store_options);
     if (!store.ok()) return store.error();
     store_ = std::move(*store);
@@ -89,6 +93,7 @@ class ServiceStackImpl final : public ServiceStack {
     jobs_ = std::make_unique<services::JobServiceImpl>(*store_, *auth_, *streams_, job_options);
     artifacts_ = std::make_unique<services::ArtifactServiceImpl>(*store_, blobs_, *auth_, *streams_);
     views_ = std::make_unique<views::ViewServiceImpl>(*store_, blobs_, *auth_);
+    if (options_.prepare_views) prebuilder_ = std::make_unique<views::ViewPrebuilder>(views_->cache());
     health_ = std::make_unique<api::HealthService>(std::string(api::ServerVersion()), [this] {
       api::QueueCounts counts;
       if (auto c = scheduler_->Counts(); c.ok()) {
@@ -120,6 +125,7 @@ class ServiceStackImpl final : public ServiceStack {
     }
     if (sweeper_.joinable()) sweeper_.join();
     if (scheduler_) scheduler_->Stop();
+    if (prebuilder_) prebuilder_->Stop();
   }
 
   void RegisterServices(grpc::ServerBuilder& builder) override {
@@ -180,6 +186,7 @@ class ServiceStackImpl final : public ServiceStack {
   std::unique_ptr<services::JobServiceImpl> jobs_;
   std::unique_ptr<services::ArtifactServiceImpl> artifacts_;
   std::unique_ptr<views::ViewServiceImpl> views_;
+  std::unique_ptr<views::ViewPrebuilder> prebuilder_;  // after views_: stopped and destroyed before it
   std::unique_ptr<api::HealthService> health_;
   RpcMetrics rpc_metrics_;
   std::thread sweeper_;

@@ -41,6 +41,10 @@ struct StackOptions {
   bool require_token = false;
   ServerLimits limits;
   std::chrono::milliseconds poll_interval{1000};  // idle workers re-check the queue
+  // Build the viewer's level-of-detail view of every point-cloud dataset
+  // when it is registered (upload or job output), in the background, so its
+  // first open in the dashboard is warm (asbuiltd; `asbuilt run` has no viewer).
+  bool prepare_views = false;
 };
 
 class ServiceStack {

@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
   stack_options.threads_per_job = flags.threads_per_job;
   stack_options.require_token = flags.require_token || NeedsTokens(options);
   stack_options.limits.max_upload_bytes = static_cast<uint64_t>(std::llround(flags.max_upload_gb * 1e9));
+  stack_options.prepare_views = true;  // the dashboard's first open of an uploaded cloud is warm
   // The data directory is held (flock) for the whole life of the process,
   // so two servers never share one; its database is created or migrated
   // now, so a broken or newer-schema store stops the server at start-up.
