@@ -15,11 +15,16 @@ double HalfSize(const bim::DesignSection& s) {
 MepPriors PriorsFrom(const bim::DesignModel& design, const Eigen::Vector3d& origin) {
   MepPriors p;
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  double duct_lo = std::numeric_limits<double>::infinity(), duct_hi = 0.0;
   for (const bim::DesignComponent& c : design.components) {
     for (const bim::DesignSection* s : {&c.section, &c.section2}) {
       if (s->shape == bim::SectionShape::kRound && s->radius > 0.0) {
         lo = std::min(lo, s->radius);
         hi = std::max(hi, s->radius);
+      }
+      if (s->shape == bim::SectionShape::kRectangular && s->width > 0.0 && s->height > 0.0) {
+        duct_lo = std::min({duct_lo, s->width, s->height});
+        duct_hi = std::max({duct_hi, s->width, s->height});
       }
     }
     if (c.fitting == bim::FittingKind::kNone) continue;
@@ -37,6 +42,10 @@ MepPriors PriorsFrom(const bim::DesignModel& design, const Eigen::Vector3d& orig
   if (hi > 0.0) {
     p.min_pipe_radius = std::max(0.008, 0.7 * lo);
     p.max_pipe_radius = 1.4 * hi;
+  }
+  if (duct_hi > 0.0) {
+    p.min_duct_side = std::max(0.05, 0.7 * duct_lo);
+    p.max_duct_side = 1.4 * duct_hi;
   }
   return p;
 }

@@ -64,25 +64,46 @@ std::vector<Face> PlanarFaces(const PointCloud& cloud, const CloudScale& scale,
   return faces;
 }
 
-// The bottom points beside a vertical face, within the middle of its
-// extent: (t along the face's axis, across-offset along its normal).
-std::vector<Eigen::Vector2d> BottomPoints(const PointCloud& cloud, const Face& side, const std::vector<Face>& faces,
-                                          double* bottom_z) {
-  std::vector<Eigen::Vector2d> out;
-  double zsum = 0.0;
-  const double margin = 0.1 * (side.t1 - side.t0);
+// The height of the bottom plane beside a vertical face: the horizontal
+// face nearest below its lower edge (region growing loses the edge band,
+// a few spacings wide, so the face's lowest points are above the bottom).
+std::optional<double> BottomHeight(const Face& side, const std::vector<Face>& faces, double window) {
+  std::optional<double> best;
   for (const Face& h : faces) {
-    if (!h.horizontal || std::abs(h.plane.centroid.z() - side.z0) > 0.03) continue;
-    for (const uint32_t i : *h.points) {
-      const Vector3d p = cloud.positions()[i].cast<double>();
-      const double t = side.axis.dot(p);
-      if (t < side.t0 + margin || t > side.t1 - margin) continue;
-      out.emplace_back(t, side.plane.Distance(p));
-      zsum += p.z();
-    }
+    const double z = h.plane.centroid.z();
+    if (!h.horizontal || z > side.z0 + 0.01 || z < side.z0 - window) continue;
+    if (!best || z > *best) best = z;
   }
-  if (!out.empty()) *bottom_z = zsum / static_cast<double>(out.size());
+  return best;
+}
+
+// The scan points on the bottom plane beside a vertical face, within the
+// middle of its extent: (t along the face's axis, across-offset along its
+// normal). Raw points, not a region's: the region lost the edges.
+std::vector<Eigen::Vector2d> BottomPoints(const PointCloud& cloud, const Face& side, double bottom_z, double tol) {
+  std::vector<Eigen::Vector2d> out;
+  const double margin = 0.1 * (side.t1 - side.t0);
+  for (const Eigen::Vector3f& q : cloud.positions()) {
+    const Vector3d p = q.cast<double>();
+    if (std::abs(p.z() - bottom_z) > tol) continue;
+    const double t = side.axis.dot(p);
+    if (t < side.t0 + margin || t > side.t1 - margin) continue;
+    out.emplace_back(t, side.plane.Distance(p));
+  }
   return out;
+}
+
+// The top edge of a vertical face: the highest scan points on its plane
+// within its extent (99.5 %).
+double TopHeight(const PointCloud& cloud, const Face& side, double bottom_z, double max_side, double tol) {
+  std::vector<double> z;
+  for (const Eigen::Vector3f& q : cloud.positions()) {
+    const Vector3d p = q.cast<double>();
+    if (p.z() < bottom_z || p.z() > bottom_z + max_side || std::abs(side.plane.Distance(p)) > tol) continue;
+    const double t = side.axis.dot(p);
+    if (t >= side.t0 && t <= side.t1) z.push_back(p.z());
+  }
+  return z.empty() ? side.z1 : Quantile(z, 0.995);
 }
 
 // The contiguous occupied extent of the offsets on the side given by sign,
@@ -155,24 +176,29 @@ const Face* PartnerOf(const Face& side, int sign, double width, const std::vecto
 std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudScale& scale, const Face& side,
                                            const std::vector<Face>& faces, const DuctSearch& search) {
   if (side.t1 - side.t0 < 0.15 || side.z1 - side.z0 < 0.5 * search.min_side_m) return std::nullopt;
-  double bottom_z = side.z0;
-  const std::vector<Eigen::Vector2d> bottom = BottomPoints(cloud, side, faces, &bottom_z);
+  const double tol = std::max(3.0 * scale.noise, 0.004);
+  const auto bottom_z = BottomHeight(side, faces, std::max(0.03, 5.0 * scale.spacing));
+  if (!bottom_z) return std::nullopt;
+  const std::vector<Eigen::Vector2d> bottom = BottomPoints(cloud, side, *bottom_z, tol);
   if (bottom.size() < 30) return std::nullopt;
   int sign = 1;
   const double bin = std::max(0.01, 1.5 * scale.spacing);
   double width = BottomWidth(bottom, side, bin, search.max_side_m, &sign);
-  if (width < search.min_side_m) return std::nullopt;
-  double top = side.z1;
+  // A bottom running on past any duct size, or a face much shorter than the
+  // bottom beside it is wide (a duct's end cap), is not a duct's side.
+  if (width < search.min_side_m || width >= search.max_side_m - bin) return std::nullopt;
+  if (width > 2.0 * (side.t1 - side.t0)) return std::nullopt;
+  double top = TopHeight(cloud, side, *bottom_z, search.max_side_m, tol);
   double t0 = side.t0, t1 = side.t1;
   int sides = 1;
   double rms = side.plane.rms;
   if (const Face* g = PartnerOf(side, sign, width, faces)) {
     width = std::abs(side.plane.Distance(g->plane.centroid));
-    top = std::max(top, g->z1);
+    top = std::max(top, TopHeight(cloud, *g, *bottom_z, search.max_side_m, tol));
     sides = 2;
     rms = 0.5 * (rms + g->plane.rms);
   }
-  const double height = top - bottom_z;
+  const double height = top - *bottom_z;
   if (height < search.min_side_m || height > search.max_side_m) return std::nullopt;
   StraightPiece p;
   p.kind = bim::DesignKind::kDuctSegment;
@@ -180,7 +206,7 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
   p.width_axis = side.plane.normal * sign;
   const Vector3d on_face = side.plane.centroid - side.axis * side.axis.dot(side.plane.centroid);
   p.point = on_face + p.width_axis * (0.5 * width);
-  p.point.z() = 0.5 * (bottom_z + top);
+  p.point.z() = 0.5 * (*bottom_z + top);
   p.width = width;
   p.height = height;
   p.t0 = t0 - p.direction.dot(p.point);

@@ -7,6 +7,7 @@
 #include "core/bim_scan/pipe_pieces.h"
 #include "core/bim_scan/point_labels.h"
 #include "core/geometry/kdtree.h"
+#include "core/segmentation/plane_fit.h"
 #include "core/segmentation/surface_preparation.h"
 
 namespace asbuilt::bim_scan {
@@ -26,6 +27,21 @@ std::vector<uint32_t> OutsideDucts(const PointCloud& cloud, const std::vector<St
     if (!on_duct) region.push_back(i);
   }
   return region;
+}
+
+// Regions on large planes: flat within the noise and wider than any duct
+// face in both directions (3 m x 1.5 m at least).
+std::vector<uint8_t> LargePlanes(const PointCloud& cloud, const std::vector<std::vector<uint32_t>>& regions,
+                                 double noise, double max_duct_side) {
+  std::vector<uint8_t> large(regions.size(), 0);
+  const double min_long = std::max(3.0, 1.2 * max_duct_side), min_short = std::max(1.5, 1.2 * max_duct_side);
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (regions[r].size() < 1000) continue;
+    auto fit = FitPlaneLeastSquares(cloud.positions(), regions[r]);
+    if (!fit.ok() || fit->rms > std::max(3.0 * noise, 0.003)) continue;
+    large[r] = std::sqrt(12.0 * fit->spread1) >= min_long && std::sqrt(12.0 * fit->spread2) >= min_short;
+  }
+  return large;
 }
 
 }  // namespace
@@ -53,8 +69,23 @@ Result<InstancePieces> ExtractInstancePieces(const PointCloud& scan, std::span<c
   const CloudScale scale = prep->scale;
   out.noise = scale.noise;
   const double tol = std::max(4.0 * scale.noise, 0.006);
-  out.pieces = DetectDuctPieces(cloud, scale, prep->regions.regions, DuctSearch{});
-  const std::vector<uint32_t> region = OutsideDucts(cloud, out.pieces, tol);
+  const auto& regions = prep->regions.regions;
+  const std::vector<uint8_t> large = LargePlanes(cloud, regions, scale.noise, priors.max_duct_side);
+  std::vector<std::vector<uint32_t>> faces;
+  std::vector<uint8_t> on_structure(cloud.size(), 0);
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (!large[r]) {
+      faces.push_back(regions[r]);
+      continue;
+    }
+    for (const uint32_t i : regions[r]) {
+      on_structure[i] = 1;
+      out.structure.push_back(indices[i]);
+    }
+  }
+  out.pieces = DetectDuctPieces(cloud, scale, faces, DuctSearch{priors.min_duct_side, priors.max_duct_side});
+  std::vector<uint32_t> region = OutsideDucts(cloud, out.pieces, tol);
+  std::erase_if(region, [&](uint32_t i) { return on_structure[i] != 0; });
   if (!progress.Update("components", 0.35)) {
     return MakeError(ErrorCode::kCancelled, "mep extraction: cancelled in an instance");
   }

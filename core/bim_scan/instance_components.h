@@ -1,6 +1,7 @@
 // One DBSCAN instance through step 3 of ExtractMepComponents: its own cloud
 // (the scan's points of the instance, the scan's origin), normals and
-// regions (PrepareSurfaces), duct pieces from the planar faces, then pipe
+// regions (PrepareSurfaces), large planes left out as structure (a floor
+// or wall missing from the design), duct pieces from the planar faces, then pipe
 // pieces from the cylinder detection on the points no duct took. Working
 // per instance keeps the memory of the expensive steps to the largest
 // instance, not the scan. The fittings between the pieces are found over
@@ -23,6 +24,9 @@ namespace asbuilt::bim_scan {
 struct InstancePieces {
   std::vector<StraightPiece> pieces;  // local frame of the scan, tagged with the instance
   double noise = 0.0;                 // measured on the instance (0: too small to measure)
+  // Scan indices of points on large planes no duct has (a floor, a wall or
+  // a slab the design does not list): structure.
+  std::vector<uint32_t> structure;
 };
 
 // `indices`: the instance's points in `scan`. An instance too small or too

@@ -122,8 +122,10 @@ std::optional<TeeHit> TeeAt(const std::vector<StraightPiece>& pieces, int a, int
   const double delta = (Q - EndPoint(B, side)).dot(Outward(B, side));
   // The branch's cylinder often runs on into the run's surface, up to its axis.
   if (delta < -0.5 * hA || delta > hA + 3.0 * B.HalfSize() + 0.3) return std::nullopt;
-  const double margin = 0.5 * B.HalfSize();
-  if (s - A.t0 < margin || A.t1 - s < margin) return std::nullopt;  // the run must continue past it
+  // The run must continue past the branch's sides: a square duct elbow's
+  // outer face runs to the corner, exactly the branch's half width past its axis.
+  const double margin = B.HalfAcross(A.direction) + std::max(0.03, 0.25 * B.HalfSize());
+  if (s - A.t0 < margin || A.t1 - s < margin) return std::nullopt;
   return TeeHit{a, b, side, s, std::abs(delta - hA) + (P - Q).norm(), 0.5 * (P + Q)};
 }
 

@@ -197,6 +197,7 @@ Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim
 
   const MepPriors priors = PriorsFrom(design, scan.origin());
   std::vector<StraightPiece> pieces;
+  std::vector<uint32_t> planar_structure;
   double done = 0.0;
   for (size_t c = 0; c < groups.size(); ++c) {
     const double share = static_cast<double>(groups[c].size()) / static_cast<double>(mep.size());
@@ -206,6 +207,7 @@ Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim
     auto ip = ExtractInstancePieces(scan, groups[c], static_cast<int>(c), priors, options.threads, sub);
     if (!ip.ok()) return ip.error();
     pieces.insert(pieces.end(), ip->pieces.begin(), ip->pieces.end());
+    planar_structure.insert(planar_structure.end(), ip->structure.begin(), ip->structure.end());
   }
   const double tol = std::max(4.0 * scale->scale.noise, 0.006);
   const std::vector<Junction> junctions = FindJunctions(pieces, priors, tol);
@@ -232,6 +234,8 @@ Result<bim::AsBuiltModel> ExtractMepComponents(const PointCloud& scan, const bim
       model.point_class[groups[c][k]] = cls[k];
     }
   }
+  for (const uint32_t i : planar_structure) model.point_class[i] = bim::ScanClass::kStructure;
+  rep.structure_points += planar_structure.size();
   AppendComponents(pieces, junctions, counts, scan.origin(), scale->scale.noise, model);
   if (report) *report = rep;
   return model;
