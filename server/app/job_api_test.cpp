@@ -146,15 +146,15 @@ TEST_F(StackTest, AJobOnAnotherJobsArtifactWaitsForItThenRuns) {
   EXPECT_NE(st.error_message().find("cloud.ply"), std::string::npos) << st.error_message();
 }
 
-TEST_F(StackTest, AJobTypeWithoutAHandlerFailsWithAClearReasonAndDependantsFailToo) {
+TEST_F(StackTest, AJobThatFailsGivesItsReasonAndItsDependantsFailToo) {
   const std::string cloud = UploadCloud("floor.ply", 10);
-  // A minimal IFC4 file as the design.
+  // A minimal IFC4 file as the design: no project, no pipes.
   const std::string ifc =
       "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('d.ifc','',(''),(''),'','','');\n"
       "FILE_SCHEMA(('IFC4'));\nENDSEC;\nDATA;\nENDSEC;\nEND-ISO-10303-21;\n";
   v1::UploadStatus design;
   ASSERT_TRUE(Upload(ifc, v1::DATASET_KIND_DESIGN_MODEL, &design, "design.ifc").ok());
-  v1::SubmitJobRequest bim;  // no bim_update handler in this build yet
+  v1::SubmitJobRequest bim;
   bim.set_type(v1::JOB_TYPE_BIM_UPDATE);
   bim.add_inputs()->set_dataset_id(cloud);
   bim.mutable_params()->mutable_bim_update()->mutable_design()->set_dataset_id(design.dataset().id());
@@ -168,7 +168,9 @@ TEST_F(StackTest, AJobTypeWithoutAHandlerFailsWithAClearReasonAndDependantsFailT
   const v1::Job dependant = Submit(after, &st);
   const v1::Job failed = WaitFinal(job.id());
   ASSERT_EQ(failed.state(), v1::JOB_STATE_FAILED);
-  EXPECT_NE(failed.error().reason().find("'bim_update' has no handler"), std::string::npos) << failed.error().reason();
+  // The reason names the design file and what is wrong with it.
+  EXPECT_NE(failed.error().reason().find("design.ifc"), std::string::npos) << failed.error().reason();
+  EXPECT_EQ(failed.error().reason().find("no handler"), std::string::npos) << failed.error().reason();
   if (st.ok()) {  // submitted before the first one failed: it fails with the reason
     const v1::Job chained = WaitFinal(dependant.id());
     EXPECT_EQ(chained.state(), v1::JOB_STATE_FAILED);

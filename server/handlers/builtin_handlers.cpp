@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "server/handlers/bim_update_handler.h"
 #include "server/handlers/fit_pipes_handler.h"
 #include "server/handlers/measure_handler.h"
 #include "server/handlers/preprocess_handler.h"
@@ -20,6 +21,7 @@ Status RegisterBuiltinHandlers(jobs::HandlerRegistry& registry) {
   handlers.push_back(std::make_unique<MeasureHandler>());
   handlers.push_back(std::make_unique<SegmentHandler>());
   handlers.push_back(std::make_unique<ReconstructHandler>());
+  handlers.push_back(std::make_unique<BimUpdateHandler>());
   for (auto& handler : handlers) {
     if (auto st = registry.Register(std::move(handler)); !st.ok()) return st;
   }

@@ -1,0 +1,95 @@
+#include "server/handlers/bim_update_handler.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "asbuilt/v1/job_params.pb.h"
+#include "core/bim_update/bim_update_report.h"
+#include "core/bim_update/deviation_plan.h"
+#include "core/cad/label_colours.h"
+#include "core/io/cloud_io.h"
+#include "server/handlers/bim_update_options.h"
+#include "server/handlers/job_inputs.h"
+#include "server/handlers/measure_cloud_input.h"
+#include "server/handlers/scratch_file.h"
+#include "server/inspect/dataset_inspector.h"
+
+namespace asbuilt::handlers {
+namespace {
+
+// "Heizung.ifc" -> "Heizung_updated.ifc": the updated model is named after the design.
+std::string UpdatedName(const std::string& design_file_name) {
+  std::string stem = std::filesystem::path(design_file_name).stem().string();
+  if (stem.empty()) stem = "design";
+  stem += "_updated.ifc";
+  return stem;
+}
+
+void Summarise(jobs::JobContext& context, const bim::BimUpdateResult& r) {
+  const bim::RegistrationSummary& g = r.registration;
+  (void)context.AddMessage(storage::MessageLevel::kInfo,
+                           fmt::format("registration ({}): coarse rmse {:.1f} mm, ICP rmse {:.1f} mm, fitness {:.2f}",
+                                       g.method, g.coarse_rmse * 1e3, g.fine_rmse * 1e3, g.fine_fitness));
+  const bim::VerdictSummary& s = r.summary;
+  (void)context.AddMessage(storage::MessageLevel::kInfo,
+                           fmt::format("{} design components: {} confirmed, {} corrected, {} missing; {} extra "
+                                       "scanned; mean deviation {:.1f} mm",
+                                       r.design.components.size(), s.confirmed, s.corrected, s.missing, s.extra,
+                                       s.mean_deviation * 1e3));
+  for (const std::string& note : r.design.notes) (void)context.AddMessage(storage::MessageLevel::kWarning, note);
+}
+
+Status WriteClassesCloud(jobs::JobContext& context, PointCloud&& cloud, const bim::AsBuiltModel& m) {
+  cloud.normals().clear();
+  cloud.curvature().clear();
+  cloud.labels().resize(cloud.size());
+  for (size_t i = 0; i < cloud.size() && i < m.point_class.size(); ++i)
+    cloud.labels()[i] = static_cast<int32_t>(m.point_class[i]);
+  if (m.instance.size() == cloud.size()) cloud.object_ids() = m.instance;
+  if (auto st = cad::ColourByLabel(cloud, cloud.labels()); !st.ok()) return st;
+  ScratchFile file(context.blobs(), context.job().id, "classes.ply");
+  if (auto st = io::WritePointCloud(file.path().string(), cloud); !st.ok()) return st;
+  auto artifact = context.WriteArtifactFile("classes.ply", inspect::MediaTypeForFormat("ply"), file.path());
+  return artifact.ok() ? Status::Ok() : Status(artifact.error());
+}
+
+Status WriteOutputs(jobs::JobContext& context, const bim::BimUpdateResult& r, const std::string& ifc_name) {
+  auto ifc = context.WriteArtifact(ifc_name, "application/x-step", r.updated_ifc);
+  if (!ifc.ok()) return ifc.error();
+  auto report = context.WriteArtifact("report.json", "application/json", bim::BimUpdateReportJson(r));
+  if (!report.ok()) return report.error();
+  auto png = bim::DrawDeviationPlan(r);
+  if (!png.ok()) return png.error();
+  auto plan = context.WriteArtifact("deviation.png", "image/png", *png);
+  return plan.ok() ? Status::Ok() : Status(plan.error());
+}
+
+}  // namespace
+
+Status BimUpdateHandler::Run(jobs::JobContext& context) {
+  auto request = ParseJobRequest(context.job());
+  if (!request.ok()) return request.error();
+  const v1::BimUpdateParams& params = request->params().bim_update();
+  auto scan_input = ResolveJobInput(context.store(), context.blobs(), request->inputs(0), "inputs[0]");
+  if (!scan_input.ok()) return scan_input.error();
+  auto design_input = ResolveJobInput(context.store(), context.blobs(), params.design(), "params.bim_update.design");
+  if (!design_input.ok()) return design_input.error();
+  const Progress& progress = context.progress();
+  auto design_file = bim::Step21File::Read(design_input->path.string());
+  if (!design_file.ok())
+    return MakeError(design_file.error().code, DescribeInput(*design_input) + ": " + design_file.error().message);
+  auto scan = ReadInputCloud(*scan_input, progress.Sub(0.0, 0.1));
+  if (!scan.ok()) return scan.error();
+  bim::BimUpdateOptions options = BimUpdateOptionsFrom(params, context.threads());
+  options.design_name = design_input->file_name;
+  options.verdict.guid_key = "asbuilt/";
+  options.verdict.guid_key += context.job().id;
+  auto result = bim::RunBimUpdate(std::move(*scan), *design_file, options, progress.Sub(0.1, 0.9));
+  if (!result.ok()) return MakeError(result.error().code, DescribeInput(*scan_input) + ": " + result.error().message);
+  Summarise(context, *result);
+  if (Status st = WriteOutputs(context, *result, UpdatedName(design_input->file_name)); !st.ok()) return st;
+  return WriteClassesCloud(context, std::move(result->scan), result->as_built);
+}
+
+}  // namespace asbuilt::handlers
