@@ -43,8 +43,20 @@ class IfcTestFile {
     Add("IFCRELAGGREGATES(" + Guid() + "," + R(owner) + ",$,$," + R(building) + ",(" + R(storey) + "))");
   }
 
-  static std::string R(int id) { return "#" + std::to_string(id); }
-  std::string Guid() { return "'" + DeterministicIfcGuid("test/" + std::to_string(++guids_)) + "'"; }
+  // Built by appending: GCC 12 -O3 warns falsely (-Wrestrict) on "lit" + std::to_string().
+  static std::string R(int id) {
+    std::string s = "#";
+    s += std::to_string(id);
+    return s;
+  }
+  std::string Guid() {
+    std::string key = "test/";
+    key += std::to_string(++guids_);
+    std::string s = "'";
+    s += DeterministicIfcGuid(key);
+    s += "'";
+    return s;
+  }
 
   int Add(const std::string& entity) {
     lines_.push_back(entity);
@@ -69,12 +81,28 @@ class IfcTestFile {
     std::string t = "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ViewDefinition [CoordinationView]'),'2;1');\n"
                     "FILE_NAME('test.ifc','2020-01-01T00:00:00',('t'),('t'),'t','t','t');\nFILE_SCHEMA(('" +
                     schema_ + "'));\nENDSEC;\nDATA;\n";
-    for (size_t i = 0; i < lines_.size(); ++i) t += "#" + std::to_string(i + 1) + "=" + lines_[i] + ";\n";
+    for (size_t i = 0; i < lines_.size(); ++i) {
+      t += R(static_cast<int>(i + 1));
+      t += "=";
+      t += lines_[i];
+      t += ";\n";
+    }
     if (!contained_.empty()) {
       std::string list;
-      for (int e : contained_) list += (list.empty() ? "" : ",") + R(e);
-      t += "#" + std::to_string(lines_.size() + 1) + "=IFCRELCONTAINEDINSPATIALSTRUCTURE('" +
-           DeterministicIfcGuid("test/containment") + "'," + R(owner) + ",$,$,(" + list + ")," + R(storey) + ");\n";
+      for (int e : contained_) {
+        if (!list.empty()) list += ",";
+        list += R(e);
+      }
+      t += R(static_cast<int>(lines_.size() + 1));
+      t += "=IFCRELCONTAINEDINSPATIALSTRUCTURE('";
+      t += DeterministicIfcGuid("test/containment");
+      t += "',";
+      t += R(owner);
+      t += ",$,$,(";
+      t += list;
+      t += "),";
+      t += R(storey);
+      t += ");\n";
     }
     return t + "ENDSEC;\nEND-ISO-10303-21;\n";
   }
