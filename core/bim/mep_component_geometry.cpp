@@ -76,13 +76,6 @@ Result<ComponentSolids> MitredElbow(const DesignComponent& c) {
   return solids;
 }
 
-// Distance from (u, v) to the boundary of the centred rectangle w x h.
-double RectangleBoundaryDistance(double u, double v, double w, double h) {
-  const double du = std::abs(u) - 0.5 * w, dv = std::abs(v) - 0.5 * h;
-  if (du <= 0 && dv <= 0) return std::min(-du, -dv);
-  return std::hypot(std::max(du, 0.0), std::max(dv, 0.0));
-}
-
 double StraightDistance(const StraightPiece& s, const Vector3d& p) {
   const Vector3d axis = s.end - s.start;
   const double length = axis.norm();
@@ -90,14 +83,13 @@ double StraightDistance(const StraightPiece& s, const Vector3d& p) {
   const Vector3d rel = p - s.start;
   const double a = rel.dot(d);
   const double over = a < 0 ? -a : (a > length ? a - length : 0.0);
-  double across = 0.0;
-  if (s.section.shape == SectionShape::kRound) {
-    across = std::abs((rel - a * d).norm() - s.section.radius);
-  } else {
-    across = RectangleBoundaryDistance(rel.dot(s.width_axis), rel.dot(s.height_axis), s.section.width,
-                                       s.section.height);
-  }
-  return std::hypot(across, over);
+  if (s.section.shape == SectionShape::kRound) return std::hypot(std::abs((rel - a * d).norm() - s.section.radius), over);
+  // A closed box: a duct's blanked end, a mitred elbow's outer corner wall.
+  const double u = std::abs(rel.dot(s.width_axis)) - 0.5 * s.section.width;
+  const double v = std::abs(rel.dot(s.height_axis)) - 0.5 * s.section.height;
+  const double w = std::abs(a - 0.5 * length) - 0.5 * length;
+  if (u <= 0 && v <= 0 && w <= 0) return std::min({-u, -v, -w});
+  return std::sqrt(std::pow(std::max(u, 0.0), 2) + std::pow(std::max(v, 0.0), 2) + std::pow(std::max(w, 0.0), 2));
 }
 
 double BendDistance(const BendPiece& b, const Vector3d& p) {
@@ -175,6 +167,49 @@ Result<ComponentSolids> SolidsOf(const DesignComponent& c) {
       break;
   }
   return Bad(c, "fittings other than elbows, tees and reducers have no solid here");
+}
+
+Eigen::AlignedBox3d BoundsOf(const ComponentSolids& solids) {
+  Eigen::AlignedBox3d box;
+  // A disc of radius r perpendicular to unit d spans r sqrt(1 - d_i^2) along axis i.
+  const auto disc = [&](const Vector3d& centre, const Vector3d& d, double r) {
+    const Vector3d reach = r * (Vector3d::Ones() - d.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+    box.extend(Vector3d(centre - reach));
+    box.extend(Vector3d(centre + reach));
+  };
+  for (const auto& s : solids.straights) {
+    const Vector3d d = (s.end - s.start).normalized();
+    if (s.section.shape == SectionShape::kRound) {
+      disc(s.start, d, s.section.radius);
+      disc(s.end, d, s.section.radius);
+      continue;
+    }
+    for (const Vector3d& at : {s.start, s.end}) {
+      for (double u : {-0.5, 0.5}) {
+        for (double v : {-0.5, 0.5}) {
+          box.extend(Vector3d(at + u * s.section.width * s.width_axis + v * s.section.height * s.height_axis));
+        }
+      }
+    }
+  }
+  for (const auto& b : solids.bends) {
+    const Vector3d x = b.start - b.centre;
+    constexpr int kSteps = 32;
+    const double chord = b.bend_radius * (1.0 - std::cos(0.5 * b.angle / kSteps));
+    for (int k = 0; k <= kSteps; ++k) {
+      const Eigen::AngleAxisd turn(b.angle * k / kSteps, b.axis);
+      const Vector3d at = b.centre + turn * x;
+      const Vector3d pad = Vector3d::Constant(b.tube_radius + chord);
+      box.extend(Vector3d(at - pad));
+      box.extend(Vector3d(at + pad));
+    }
+  }
+  for (const auto& f : solids.frustums) {
+    const Vector3d d = (f.end - f.start).normalized();
+    disc(f.start, d, f.radius_start);
+    disc(f.end, d, f.radius_end);
+  }
+  return box;
 }
 
 double DistanceToSolids(const ComponentSolids& solids, const Vector3d& p) {

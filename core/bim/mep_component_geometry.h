@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "core/bim/design_model.h"
@@ -78,8 +79,14 @@ struct ComponentSolids {
 // section2, or ports that do not match the shape (parallel elbow ports).
 Result<ComponentSolids> SolidsOf(const DesignComponent& component);
 
-// The unsigned distance from p to the surface of the solids (lateral
-// surfaces; open ends), for truth checks of scan points and meshes.
+// Axis-aligned bounds of the solids (bends: sampled every 1/32 of the sweep,
+// padded by the tube radius and the chord error).
+Eigen::AlignedBox3d BoundsOf(const ComponentSolids& solids);
+
+// The unsigned distance from p to the surface of the solids, for truth checks
+// of scan points and meshes: round pieces are open tubes (a pipe's end is
+// open), rectangular pieces closed boxes (a duct's blanked end; the end of a
+// mitred elbow's first leg is the outer wall of its corner).
 double DistanceToSolids(const ComponentSolids& solids, const Eigen::Vector3d& p);
 
 }  // namespace asbuilt::bim

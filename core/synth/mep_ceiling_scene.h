@@ -67,6 +67,10 @@ struct MepTruthComponent {
   Eigen::Vector3d as_built_start = Eigen::Vector3d::Zero(); // design frame, global
   Eigen::Vector3d as_built_end = Eigen::Vector3d::Zero();
   int32_t object_id = -1;             // the scan's object id of its points; -1 when missing
+  // The full as-built geometry (sections, ports, bend radius; frame and
+  // conventions of bim/mep_component_geometry.h), from which its surfaces
+  // were built; for kMissing the design component (nothing was built).
+  bim::DesignComponent as_built;
 };
 
 struct MepCeilingScene {
@@ -76,6 +80,8 @@ struct MepCeilingScene {
   PointCloud scan;                        // scanner frame; object_ids = MepTruthComponent::object_id
   std::vector<bim::ScanClass> point_class;  // truth class per scan point
   Eigen::Isometry3d scan_to_design = Eigen::Isometry3d::Identity();  // global scan -> global design
+  std::vector<Eigen::Vector3d> stations;  // scanner positions, design frame (global)
+  double scan_step_deg = 0.0;             // the scanner's angular step that gave about target_points
 };
 
 // kInvalidArgument naming the option when one is out of range; kCancelled.
