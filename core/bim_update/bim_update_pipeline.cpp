@@ -80,7 +80,7 @@ Result<BimUpdateResult> RunBimUpdate(PointCloud scan, const Step21File& design_f
   out.design_name = options.design_name;
   auto t = Clock::now();
   auto design = ReadIfcDesign(design_file);
-  if (!design.ok()) return InStage(options.design_name.c_str(), design.error());
+  if (!design.ok()) return design.error();  // names the file (Step21File's name)
   out.design = std::move(*design);
   out.timings.push_back({"design", Since(t)});
   if (!progress.Update("design", 1.0)) return Error{ErrorCode::kCancelled, "cancelled"};

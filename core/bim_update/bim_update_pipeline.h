@@ -37,7 +37,7 @@ struct BimUpdateOptions {
   int threads = 0;
 };
 
-// Errors name the stage: the design ("design.ifc: ..."), registration
+// Errors name the stage: the design (the reader names design_file's name), registration
 // (e.g. "scan does not overlap the design"), extraction, or the writer.
 // The scan is taken by value: it is preprocessed and moved in place.
 Result<BimUpdateResult> RunBimUpdate(PointCloud scan, const Step21File& design_file,

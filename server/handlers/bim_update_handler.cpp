@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "asbuilt/v1/job_params.pb.h"
 #include "core/bim_update/bim_update_report.h"
@@ -17,6 +19,15 @@
 
 namespace asbuilt::handlers {
 namespace {
+
+Result<std::string> ReadWholeBlob(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return MakeError(ErrorCode::kIoError, "cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return MakeError(ErrorCode::kIoError, "cannot read");
+  return text.str();
+}
 
 // "Heizung.ifc" -> "Heizung_updated.ifc": the updated model is named after the design.
 std::string UpdatedName(const std::string& design_file_name) {
@@ -76,9 +87,11 @@ Status BimUpdateHandler::Run(jobs::JobContext& context) {
   auto design_input = ResolveJobInput(context.store(), context.blobs(), params.design(), "params.bim_update.design");
   if (!design_input.ok()) return design_input.error();
   const Progress& progress = context.progress();
-  auto design_file = bim::Step21File::Read(design_input->path.string());
-  if (!design_file.ok())
-    return MakeError(design_file.error().code, DescribeInput(*design_input) + ": " + design_file.error().message);
+  // Parsed under the dataset's file name, so errors name it and not its blob.
+  auto design_text = ReadWholeBlob(design_input->path);
+  if (!design_text.ok()) return MakeError(ErrorCode::kIoError, DescribeInput(*design_input) + ": cannot be read");
+  auto design_file = bim::Step21File::Parse(std::move(*design_text), design_input->file_name);
+  if (!design_file.ok()) return design_file.error();
   auto scan = ReadInputCloud(*scan_input, progress.Sub(0.0, 0.1));
   if (!scan.ok()) return scan.error();
   bim::BimUpdateOptions options = BimUpdateOptionsFrom(params, context.threads());
@@ -86,7 +99,7 @@ Status BimUpdateHandler::Run(jobs::JobContext& context) {
   options.verdict.guid_key = "asbuilt/";
   options.verdict.guid_key += context.job().id;
   auto result = bim::RunBimUpdate(std::move(*scan), *design_file, options, progress.Sub(0.1, 0.9));
-  if (!result.ok()) return MakeError(result.error().code, DescribeInput(*scan_input) + ": " + result.error().message);
+  if (!result.ok()) return result.error();  // "<stage>: reason" (the design's errors name its file)
   Summarise(context, *result);
   if (Status st = WriteOutputs(context, *result, UpdatedName(design_input->file_name)); !st.ok()) return st;
   return WriteClassesCloud(context, std::move(result->scan), result->as_built);
