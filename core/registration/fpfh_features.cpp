@@ -71,6 +71,11 @@ Result<FeatureCloud> BuildFeatureCloud(const PointCloud& cloud, const FeatureOpt
 
   std::vector<uint32_t> kept;
   const auto pcl_cloud = ToPcl(*voxels, kept);
+  if (pcl_cloud->size() < 10) {
+    return MakeError(ErrorCode::kDegenerate,
+                     fmt::format("only {} of {} voxels ({} m) have a normal at radius {} m: too sparse to register",
+                                 pcl_cloud->size(), voxels->size(), options.voxel_size, options.normal_radius));
+  }
   if (!progress.Update("registration: features", 0.4)) {
     return MakeError(ErrorCode::kCancelled, "registration cancelled while computing features");
   }

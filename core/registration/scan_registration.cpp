@@ -121,16 +121,36 @@ Result<PointCloud> CoarseTarget(const bim::DesignModel& design, const Eigen::Vec
   return target;
 }
 
-// The feature voxel: the option, or 5 cm grown until the scan's voxels fit
-// max_feature_points (a surface's voxel count falls with the square).
-Result<double> DeriveFeatureVoxel(const PointCloud& local_scan, const RegistrationOptions& options) {
+// The design's coarse-target surface area (m^2), from a sparse sampling.
+Result<double> DesignSurfaceArea(const bim::DesignModel& design, bool with_mep) {
+  DesignSamplingOptions sparse;
+  sparse.spacing = 0.25;
+  auto structure = SampleStructure(design, sparse);
+  if (!structure.ok()) return structure.error();
+  double count = static_cast<double>(structure->size());
+  if (with_mep) {
+    auto mep = SampleMepComponents(design, sparse);
+    if (!mep.ok()) return mep.error();
+    count += static_cast<double>(mep->size());
+  }
+  return count * sparse.spacing * sparse.spacing;
+}
+
+// The feature voxel: the option, or 5 cm grown until the scan's voxels and
+// the design's surface (area / voxel^2 cells) both fit max_feature_points
+// (a surface's voxel count falls with the square of the voxel).
+Result<double> DeriveFeatureVoxel(const PointCloud& local_scan, const bim::DesignModel& design,
+                                  const RegistrationOptions& options) {
   if (options.feature_voxel_size > 0.0) return options.feature_voxel_size;
-  double voxel = 0.05;
+  auto area = DesignSurfaceArea(design, options.coarse_with_mep);
+  if (!area.ok()) return area.error();
+  const double max_points = static_cast<double>(options.max_feature_points);
+  double voxel = std::max(0.05, 1.1 * std::sqrt(*area / max_points));
   for (int attempt = 0; attempt < 6; ++attempt) {
     auto voxels = VoxelDownsample(local_scan, VoxelOptions{voxel});
     if (!voxels.ok()) return voxels.error();
     if (voxels->size() <= options.max_feature_points) break;
-    voxel *= 1.05 * std::sqrt(static_cast<double>(voxels->size()) / options.max_feature_points);
+    voxel *= 1.05 * std::sqrt(static_cast<double>(voxels->size()) / max_points);
   }
   return voxel;
 }
@@ -150,6 +170,12 @@ Result<CoarseOutcome> RunFgr(const FeatureCloud& scan_fc, const FeatureCloud& de
   tuples.scale = r.raw.fgr_tuple_scale;
   tuples.max_tuples = r.raw.fgr_max_tuples;
   tuples.seed = r.raw.seed;
+  if (mutual->size() < 3) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("scan does not overlap the design: {} mutual FPFH matches between {} scan and {} "
+                                 "design feature points (at least 3 needed)",
+                                 mutual->size(), scan_fc.points.size(), design_fc.points.size()));
+  }
   std::vector<Correspondence> kept = TupleTest(*mutual, scan_fc.points, design_fc.points, tuples);
   report.tuple_matches = kept.size();
   if (kept.size() < 30) {
@@ -174,6 +200,9 @@ Result<CoarseOutcome> RunRansac(const FeatureCloud& scan_fc, const FeatureCloud&
   ransac.max_correspondence_distance = global_distance;
   ransac.seed = r.raw.seed;
   auto result = RansacPrerejective(scan_fc, design_fc, ransac, progress);
+  if (!result.ok() && result.error().code == ErrorCode::kDegenerate) {
+    return MakeError(ErrorCode::kFailedPrecondition, "scan does not overlap the design: " + result.error().message);
+  }
   if (!result.ok()) return result.error();
   report.global_inliers = result->inliers;
   return CoarseOutcome{result->source_to_target, "ransac prerejective (fpfh)", r.global_iterations};
@@ -184,7 +213,7 @@ Result<CoarseOutcome> GlobalRegistration(const LocalScan& scan, const bim::Desig
                                          const Eigen::Vector3d& design_origin, const ResolvedOptions& r,
                                          RegistrationReport& report, const Progress& progress) {
   const Clock::time_point start = Clock::now();
-  auto voxel = DeriveFeatureVoxel(scan.cloud, r.raw);
+  auto voxel = DeriveFeatureVoxel(scan.cloud, design, r.raw);
   if (!voxel.ok()) return voxel.error();
   const FeatureScale scale = ForFeatureVoxel(r.raw, *voxel);
   report.feature_voxel_size = scale.voxel;

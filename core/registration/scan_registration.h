@@ -44,8 +44,8 @@ struct RegistrationOptions {
   RegistrationMode mode = RegistrationMode::kFgrIcp;
 
   // Coarse step.
-  double feature_voxel_size = 0.0;   // m; 0 = derived from the data: 0.05 m, coarser until the scan has at
-                                     // most max_feature_points voxels
+  double feature_voxel_size = 0.0;   // m; 0 = derived from the data: 0.05 m, coarser until the scan's
+                                     // voxels and the design's surface cells are at most max_feature_points
   size_t max_feature_points = 20000; // [100, 10'000'000]
   double normal_radius = 0.0;        // m; 0 = 2 x feature voxel
   double feature_radius = 0.0;       // m; FPFH radius; 0 = 5 x feature voxel

@@ -45,8 +45,19 @@ void ExpectPose(const RegistrationReport& report, const ScanScene& scene, double
 TEST(ScanRegistrationTest, FgrIcpRecoversTheGeoreferencedPose) {
   const ScanScene scene = MakeScanScene();
   RegistrationOptions options;
-  auto report = RegisterScanToDesign(scene.scan, scene.design, options);
+  std::set<std::string> stages;
+  const Progress recording(
+      [&](std::string_view stage, double) {
+        stages.insert(std::string(stage));
+        return true;
+      },
+      std::chrono::milliseconds(0));
+  auto report = RegisterScanToDesign(scene.scan, scene.design, options, recording);
   ASSERT_TRUE(report.ok()) << report.error().ToString();
+  for (const char* stage : {"registration: features", "registration: matching", "registration: global",
+                            "registration: icp"}) {
+    EXPECT_TRUE(stages.count(stage)) << stage;
+  }
   ExpectPose(*report, scene, 0.002, 0.02);
   EXPECT_LE(report->fine.rmse, 0.005);
   EXPECT_GT(report->fine.fitness, 0.5);
@@ -69,6 +80,7 @@ TEST(ScanRegistrationTest, RansacIcpRecoversAnotherPose) {
   const ScanScene scene = MakeScanScene(scene_options);
   RegistrationOptions options;
   options.mode = RegistrationMode::kRansacIcp;
+  options.global_iterations = 30000;  // plenty on this floor; keeps the test short (default 100000)
   auto report = RegisterScanToDesign(scene.scan, scene.design, options);
   ASSERT_TRUE(report.ok()) << report.error().ToString();
   ExpectPose(*report, scene, 0.002, 0.02);
@@ -138,11 +150,15 @@ TEST(ScanRegistrationTest, ScanThatDoesNotOverlapTheDesignIsRefused) {
   EXPECT_NE(off.error().message.find("scan does not overlap the design"), std::string::npos) << off.error().message;
   EXPECT_NE(off.error().message.find("% of points within"), std::string::npos);
 
-  // FGR: random points filling a 10 m cube have no structure to fit.
+  // FGR: a sphere of 3 m radius in the room has no walls, columns or slabs to fit.
   testing::SceneRng rng(5);
   PointCloud blob(testing::kGeoOrigin);
-  for (int i = 0; i < 60000; ++i) {
-    blob.AddGlobal(testing::kGeoOrigin + Eigen::Vector3d(rng.Uniform(0, 10), rng.Uniform(0, 10), rng.Uniform(0, 10)));
+  for (int i = 0; i < 40000; ++i) {
+    const double z = rng.Uniform(-1.0, 1.0);
+    const double phi = rng.Uniform(0.0, 2.0 * M_PI);
+    const double r = std::sqrt(1.0 - z * z);
+    blob.AddGlobal(testing::kGeoOrigin + Eigen::Vector3d(7.0, 4.5, 1.75) +
+                   3.0 * Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z));
   }
   auto random = RegisterScanToDesign(blob, scene.design, RegistrationOptions{});
   ASSERT_FALSE(random.ok());
@@ -224,28 +240,23 @@ TEST(ScanRegistrationTest, AbsurdOptionsAreNamed) {
   }
 }
 
-TEST(ScanRegistrationTest, ReportsEachStageAndCancels) {
+TEST(ScanRegistrationTest, CancelsInEachStage) {
   const ScanScene scene = MakeScanScene();
-  std::set<std::string> stages;
-  const Progress recording(
-      [&](std::string_view stage, double) {
-        stages.insert(std::string(stage));
-        return true;
-      },
-      std::chrono::milliseconds(0));
-  auto report = RegisterScanToDesign(scene.scan, scene.design, RegistrationOptions{}, recording);
-  ASSERT_TRUE(report.ok()) << report.error().ToString();
-  for (const char* stage : {"registration: features", "registration: matching", "registration: global",
-                            "registration: icp"}) {
-    EXPECT_TRUE(stages.count(stage)) << stage;
-  }
-  for (const char* cancel_at : {"registration: matching", "registration: icp"}) {
-    const std::string target = cancel_at;
+  const struct {
+    const char* stage;
+    RegistrationMode mode;
+  } cases[] = {{"registration: features", RegistrationMode::kFgrIcp},
+               {"registration: icp", RegistrationMode::kIcpOnly}};
+  for (const auto& c : cases) {
+    const std::string target = c.stage;
     const Progress cancelling([&](std::string_view stage, double) { return stage != target; },
                               std::chrono::milliseconds(0));
-    auto cancelled = RegisterScanToDesign(scene.scan, scene.design, RegistrationOptions{}, cancelling);
-    ASSERT_FALSE(cancelled.ok()) << cancel_at;
-    EXPECT_EQ(cancelled.error().code, ErrorCode::kCancelled) << cancel_at;
+    RegistrationOptions options;
+    options.mode = c.mode;
+    options.initial_scan_to_design = scene.scan_to_design;
+    auto cancelled = RegisterScanToDesign(scene.scan, scene.design, options, cancelling);
+    ASSERT_FALSE(cancelled.ok()) << c.stage;
+    EXPECT_EQ(cancelled.error().code, ErrorCode::kCancelled) << c.stage;
   }
 }
 
