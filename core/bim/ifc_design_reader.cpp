@@ -205,6 +205,9 @@ void SegmentGeometry(const BodyGeometry& body, ReaderComponent& rc) {
   rc.section_from_body = c.section.shape != SectionShape::kUnknown;
 }
 
+std::optional<Eigen::Vector3d> NearestToLines(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& lines,
+                                              double& residual);
+
 void FittingGeometry(const BodyGeometry& body, ReaderComponent& rc) {
   DesignComponent& c = rc.c;
   if (!body.revolutions.empty()) {
@@ -218,13 +221,30 @@ void FittingGeometry(const BodyGeometry& body, ReaderComponent& rc) {
     if (!rc.declared_fitting) c.fitting = FittingKind::kElbow;
     return;
   }
-  if (body.extrusions.size() >= 2) {  // e.g. a reducer as two extrusions: both sizes
+  if (!body.axisymmetric.empty()) {  // a reducer as a body of revolution
+    const BodyAxisymmetric& a = body.axisymmetric[0];
+    c.start = c.end = (a.start + a.end) / 2;
+    c.section = {SectionShape::kRound, std::max(a.radius_start, a.radius_end), 0, 0};
+    const double small = std::min(a.radius_start, a.radius_end);
+    if (small < (1 - kSizeRatio) * c.section.radius) c.section2 = {SectionShape::kRound, small, 0, 0};
+    rc.section_from_body = c.section.radius > 0;
+    rc.centre_from_body = true;
+    return;
+  }
+  if (body.extrusions.size() >= 2) {  // a tee's run and branch, a mitred elbow's legs: both sizes, axes meet
     std::vector<const BodyExtrusion*> by_size;
     for (const BodyExtrusion& e : body.extrusions) by_size.push_back(&e);
     std::sort(by_size.begin(), by_size.end(), [](auto* x, auto* y) { return SectionRadius(x->section) > SectionRadius(y->section); });
     c.section = by_size.front()->section;
     c.section2 = by_size.back()->section;
     rc.section_from_body = c.section.shape != SectionShape::kUnknown;
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
+    for (const BodyExtrusion& e : body.extrusions) axes.emplace_back(e.start, (e.end - e.start).normalized());
+    double residual = 0;
+    if (const std::optional<Eigen::Vector3d> meet = NearestToLines(axes, residual); meet && residual < 1e-6) {
+      c.start = c.end = *meet;
+      rc.centre_from_body = true;
+    }
   } else if (const BodyExtrusion* e = MainExtrusion(body)) {
     c.section = e->section;
     rc.section_from_body = c.section.shape != SectionShape::kUnknown;
@@ -283,7 +303,8 @@ void CompleteFittings(std::vector<ReaderComponent>& rcs, const std::vector<Desig
       if (IsSegmentKind(n.kind) && (n.end - n.start).norm() > 1e-6) axes.emplace_back(n.start, (n.end - n.start).normalized());
     }
     double residual = 0;
-    const std::optional<Eigen::Vector3d> meet = rc.centre_from_revolution ? std::nullopt : NearestToLines(axes, residual);
+    const std::optional<Eigen::Vector3d> meet =
+        rc.centre_from_revolution || rc.centre_from_body ? std::nullopt : NearestToLines(axes, residual);
     const double r = std::max(SectionRadius(c.section), sizes.empty() ? 0.0 : SectionRadius(sizes[0]));
     if (meet && residual <= 0.5 * r + 0.01) c.start = c.end = *meet;
     if (!rc.section_from_body && !sizes.empty()) {
@@ -391,7 +412,7 @@ void GeometryFromPorts(std::vector<ReaderComponent>& rcs, int& from_ports) {
   from_ports = 0;
   for (ReaderComponent& rc : rcs) {
     DesignComponent& c = rc.c;
-    if (!IsSegmentKind(c.kind) && !rc.centre_from_revolution && PortsUsable(c)) {
+    if (!IsSegmentKind(c.kind) && !rc.centre_from_revolution && !rc.centre_from_body && PortsUsable(c)) {
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       for (const DesignPort& p : c.ports) mean += p.position - c.ports[0].position;
       c.start = c.end = c.ports[0].position + mean / static_cast<double>(c.ports.size());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace asbuilt::bim {
@@ -269,6 +270,7 @@ class BodyWalker {
       return v_.Bad(id, "revolution angle is zero or beyond a full turn");
     Result<Profile> profile = ReadProfile(*area);
     if (!profile.ok()) return profile.error();
+    if (std::abs(theta) >= 2 * std::numbers::pi - 1e-6) return FullTurn(*profile, solid, *a0, u);
     // In the solid's frame: the profile centre swept about the axis line.
     const Eigen::Vector3d r0 = profile->centre - *a0 - (profile->centre - *a0).dot(u) * u;
     const double bend_radius = r0.norm();
@@ -289,6 +291,32 @@ class BodyWalker {
       for (const Eigen::Vector3d& q : profile->outline) out_.points.push_back(solid * (*a0 + step * (q - *a0)));
     }
     out_.revolutions.push_back(r);
+    return Status::Ok();
+  }
+
+  Status FullTurn(const Profile& profile, const Eigen::Affine3d& solid, const Eigen::Vector3d& a0, const Eigen::Vector3d& u) {
+    if (profile.outline.empty()) {
+      ++out_.uninterpreted_items;
+      return Status::Ok();
+    }
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    for (const Eigen::Vector3d& q : profile.outline) {
+      lo = std::min(lo, (q - a0).dot(u));
+      hi = std::max(hi, (q - a0).dot(u));
+    }
+    const double span = hi - lo;
+    BodyAxisymmetric body;
+    for (const Eigen::Vector3d& q : profile.outline) {
+      const double t = (q - a0).dot(u);
+      const double radial = ((q - a0) - t * u).norm() * ScaleOf(solid);
+      if (t - lo <= 1e-6 * std::max(span, 1e-9)) body.radius_start = std::max(body.radius_start, radial);
+      if (hi - t <= 1e-6 * std::max(span, 1e-9)) body.radius_end = std::max(body.radius_end, radial);
+      for (int k = 0; k < 8; ++k)
+        out_.points.push_back(solid * (a0 + Eigen::AngleAxisd(std::numbers::pi * k / 4, u) * (q - a0)));
+    }
+    body.start = solid * (a0 + lo * u);
+    body.end = solid * (a0 + hi * u);
+    out_.axisymmetric.push_back(body);
     return Status::Ok();
   }
 

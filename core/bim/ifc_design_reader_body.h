@@ -34,12 +34,22 @@ struct BodyRevolution {
   double angle = 0.0;        // rad
 };
 
+// A full turn about an axis the profile touches (a reducer's trapezoid
+// half-section, a cap): a body of revolution along its axis, no bend.
+struct BodyAxisymmetric {
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  // axis ends (the profile's extent along the axis)
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();
+  double radius_start = 0.0;  // largest radius at each end
+  double radius_end = 0.0;
+};
+
 struct BodyGeometry {
   std::vector<BodyExtrusion> extrusions;
   std::vector<BodyRevolution> revolutions;
+  std::vector<BodyAxisymmetric> axisymmetric;
   std::vector<Eigen::Vector3d> points;  // vertices / outline samples of every item, global
   int uninterpreted_items = 0;          // item kinds the reader does not know (counted, not fatal)
-  bool empty() const { return extrusions.empty() && revolutions.empty() && points.empty(); }
+  bool empty() const { return extrusions.empty() && revolutions.empty() && axisymmetric.empty() && points.empty(); }
 };
 
 // The body of an IfcProductDefinitionShape placed by `object` (the

@@ -23,6 +23,7 @@ struct ReaderComponent {
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();
   bool has_box = false;
   bool centre_from_revolution = false;  // fittings: corner exact from a revolved body
+  bool centre_from_body = false;        // fittings: centre from the body's axes (tee, mitre, reducer)
   bool declared_fitting = false;        // PredefinedType said what it is
   bool section_from_body = false;
 };
