@@ -291,6 +291,66 @@ TEST(MepCeilingScene, ClassesAndObjectIdsAgree) {
   EXPECT_LT(s.scan.size(), 1.25 * SmallScan().target_points);
 }
 
+Eigen::AlignedBox3d Box(const bim::StructuralElement& e) {
+  Eigen::AlignedBox3d b;
+  for (int k = 0; k < 8; ++k) {
+    const Vector3d sign((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
+    b.extend(Vector3d(e.centre + e.axes * sign.cwiseProduct(e.half_extents)));
+  }
+  return b;
+}
+
+TEST(MepCeilingScene, InstalledComponentsClearTheStructureAndEachOther) {
+  const MepCeilingScene& s = DefaultScene();
+  std::vector<Eigen::AlignedBox3d> structure;
+  for (const auto& e : s.design.structure) {
+    if (e.kind == bim::StructureKind::kWall || e.kind == bim::StructureKind::kColumn ||
+        e.kind == bim::StructureKind::kBeam) {
+      structure.push_back(Box(e));
+    }
+  }
+  std::vector<std::pair<std::string, Eigen::AlignedBox3d>> installed;
+  for (const auto& t : s.truth) {
+    if (t.status == MepTruthStatus::kMissing) continue;
+    auto solids = bim::SolidsOf(t.as_built);
+    ASSERT_TRUE(solids.ok());
+    const Eigen::AlignedBox3d box = bim::BoundsOf(*solids);
+    for (const auto& b : structure) EXPECT_FALSE(b.intersects(box)) << t.as_built.name;
+    installed.emplace_back(t.as_built.name.empty() ? "?" : RunOf(t.as_built.name), box);
+  }
+  // Different runs never touch (the extra segment is its own run).
+  for (size_t i = 0; i < installed.size(); ++i) {
+    for (size_t k = i + 1; k < installed.size(); ++k) {
+      if (installed[i].first == installed[k].first) continue;
+      EXPECT_FALSE(installed[i].second.intersects(installed[k].second)) << installed[i].first << " / " << installed[k].first;
+    }
+  }
+}
+
+TEST(MepCeilingScene, ColumnLayoutHasNoMirrorOrHalfTurnSymmetry) {
+  const MepCeilingScene& s = DefaultScene();
+  const MepCeilingOptions o = SmallScan();
+  std::vector<Vector3d> features;  // column and wall centres, local
+  for (const auto& e : s.design.structure) {
+    if (e.kind == bim::StructureKind::kColumn || e.kind == bim::StructureKind::kWall) {
+      features.push_back(e.centre - o.origin);
+    }
+  }
+  ASSERT_GE(features.size(), 9u);
+  const Vector3d centre(0.5 * o.width_m, 0.5 * o.depth_m, 0.0);
+  // For each symmetry of the floor rectangle, some feature has no partner.
+  for (const Eigen::Vector2d& flip : {Eigen::Vector2d(-1, 1), Eigen::Vector2d(1, -1), Eigen::Vector2d(-1, -1)}) {
+    double worst = 0.0;
+    for (const Vector3d& f : features) {
+      const Vector3d image = centre + Vector3d(flip.x() * (f.x() - centre.x()), flip.y() * (f.y() - centre.y()), f.z());
+      double nearest = 1e9;
+      for (const Vector3d& g : features) nearest = std::min(nearest, (g - image).norm());
+      worst = std::max(worst, nearest);
+    }
+    EXPECT_GT(worst, 0.5) << flip.transpose();
+  }
+}
+
 TEST(MepCeilingScene, DesignConnectionsMakeOneGraphPerRun) {
   const bim::DesignModel& d = DefaultScene().design;
   std::vector<int> parent(d.components.size());

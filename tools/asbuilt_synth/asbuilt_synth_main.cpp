@@ -4,12 +4,14 @@
 //   asbuilt-synth --scene pipe-rack --scanner tls --seed 7 --out rack.ply --truth rack.json
 //   asbuilt-synth --scene precast --scanner uav --density 2000 --origin 500000,4000000,100 --out yard.las
 //   asbuilt-synth uav-images --plan orbit --images 40 --out photos/   (uav_images_command.h)
+//   asbuilt-synth mep-ceiling --out floor/ --points 2000000           (mep_ceiling_command.h)
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <string_view>
 
+#include "tools/asbuilt_synth/mep_ceiling_command.h"
 #include "tools/asbuilt_synth/synth_command.h"
 #include "tools/asbuilt_synth/uav_images_command.h"
 
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   using asbuilt::tools::SynthArgs;
   spdlog::set_default_logger(spdlog::stderr_color_mt("asbuilt-synth"));
   if (argc > 1 && std::string_view(argv[1]) == "uav-images") return asbuilt::tools::UavImagesMain(argc - 1, argv + 1);
+  if (argc > 1 && std::string_view(argv[1]) == "mep-ceiling") return asbuilt::tools::MepCeilingMain(argc - 1, argv + 1);
   CLI::App app{"asbuilt-synth: synthetic scenes with ground truth for testing AsBuilt"};
   SynthArgs a;
   app.add_option("--scene", a.scene, "pipe-rack | precast")->capture_default_str();
