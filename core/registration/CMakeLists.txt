@@ -7,7 +7,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features sample_c
 asbuilt_module(registration
   DEPS asbuilt::common asbuilt::cloud asbuilt::bim Eigen3::Eigen
   PRIVATE_DEPS asbuilt::geometry nanoflann::nanoflann fmt::fmt ${PCL_LIBRARIES}
-)
+  TEST_DEPS asbuilt::synth)
 if(TARGET asbuilt_registration AND NOT "${PCL_INCLUDE_DIRS}" STREQUAL "")
   target_include_directories(asbuilt_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(asbuilt_registration PRIVATE ${PCL_DEFINITIONS})
