@@ -344,6 +344,35 @@ TEST(IfcDesignReader, RejectsUnsupportedSchemasFilesWithoutPipesAndBrokenReferen
   EXPECT_EQ(missing.error().code, ErrorCode::kNotFound);
 }
 
+TEST(IfcDesignReader, AppliesConversionBasedUnitsAndTheMapConversion) {
+  // Feet (IfcConversionBasedUnit of the metre), and an IfcMapConversion with
+  // its CRS in metres, x axis turned 90 degrees.
+  IfcTestFile f("IFC4", "IFCCONVERSIONBASEDUNIT(#28,.LENGTHUNIT.,'FOOT',#29)", "((0.,0.,0.))", "((0.,0.,0.))");
+  using R = IfcTestFile;
+  ASSERT_EQ(f.Add("IFCDIMENSIONALEXPONENTS(1,0,0,0,0,0,0)"), 28);
+  ASSERT_EQ(f.Add("IFCMEASUREWITHUNIT(IFCLENGTHMEASURE(0.3048),#30)"), 29);
+  ASSERT_EQ(f.Add("IFCSIUNIT(*,.LENGTHUNIT.,$,.METRE.)"), 30);
+  const int crs = f.Add("IFCPROJECTEDCRS('EPSG:32633',$,$,$,$,$,#30)");
+  f.Add("IFCMAPCONVERSION(" + R::R(f.context) + "," + R::R(crs) + ",500000.,4000000.,100.,0.,1.,$)");
+  const int prof = f.Add("IFCCIRCLEPROFILEDEF(.AREA.,$,$,0.5)");
+  const int solid = f.Add("IFCEXTRUDEDAREASOLID(" + R::R(prof) + ",$," + R::R(f.Add("IFCDIRECTION((0.,0.,1.))")) + ",10.)");
+  const int pipe = f.Add("IFCPIPESEGMENT(" + f.Guid() + "," + R::R(f.owner) + ",'feet',$,$," +
+                         R::R(f.Placement("((10.,0.,0.))", "(1.,0.,0.)", "(0.,0.,1.)")) + "," + R::R(f.Shape(R::R(solid))) +
+                         ",$,.RIGIDSEGMENT.)");
+  f.Contain(pipe);
+  Result<DesignModel> m = Read(f.Text());
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->length_unit_m, 0.3048);
+  ASSERT_EQ(m->components.size(), 1u);
+  const DesignComponent& c = m->components[0];
+  ExpectNear(c.start, {500000.0, 4000000.0 + 3.048, 100.0}, kGeoref, "map start");
+  ExpectNear(c.end, {500000.0, 4000000.0 + 6.096, 100.0}, kGeoref, "map end");
+  EXPECT_NEAR(c.section.radius, 0.1524, 1e-15);
+  bool noted = false;
+  for (const std::string& n : m->notes) noted = noted || n.find("IfcMapConversion") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 // --- real exports (ASBUILT_REAL_DATA) ----------------------------------------
 
 int ConnectedComponents(const DesignModel& m, bool ports_only) {
