@@ -33,7 +33,7 @@ Status AddPort(const IfcModelView& view, int64_t port, ReaderComponent& rc) {
 struct FreeEnd {
   int component = 0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  bool box = false;        // the fitting's body box (no usable ports): any number of connections
+  bool box = false;        // a fitting hub (no usable ports): any number of connections
   bool free_port = false;  // an unconnected port (not just a body end)
 };
 
@@ -65,10 +65,10 @@ void CollectFreeEnds(const ReaderComponent& rc, int index, int existing, std::ve
   if (IsSegment(c)) {
     ends.push_back({index, c.start, false, false});
     ends.push_back({index, c.end, false, false});
-  } else if (rc.has_box) {
-    ends.push_back({index, (rc.box_min + rc.box_max) / 2, true, false});
   } else {
-    ends.push_back({index, c.start, false, false});
+    // A fitting without usable ports is a hub: its body box (or, without a
+    // body, its centre) takes any number of ends.
+    ends.push_back({index, rc.has_box ? Eigen::Vector3d((rc.box_min + rc.box_max) / 2) : c.start, true, false});
   }
 }
 
@@ -157,7 +157,7 @@ AdjacencyResult ConnectByAdjacency(const std::vector<ReaderComponent>& component
   for (size_t i = 0; i < components.size(); ++i)
     CollectFreeEnds(components[i], static_cast<int>(i), degree[i], ends, capacity[i]);
 
-  struct Candidate { double gap; size_t e1, e2; double tolerance; };
+  struct Candidate { double gap; size_t e1, e2; double tolerance; bool hub; };
   std::vector<Candidate> candidates;
   for (size_t i = 0; i < ends.size(); ++i) {
     for (size_t j = i + 1; j < ends.size(); ++j) {
@@ -172,14 +172,20 @@ AdjacencyResult ConnectByAdjacency(const std::vector<ReaderComponent>& component
       const double r = std::max(std::max(SectionRadius(ca.c.section), SectionRadius(cb.c.section)),
                                 std::max(SectionRadius(ca.c.section2), SectionRadius(cb.c.section2)));
       const double tolerance = std::max(min_tolerance, radius_fraction * r);
+      const auto hub_gap = [](const Eigen::Vector3d& p, const ReaderComponent& hub) {
+        return hub.has_box ? PointBoxDistance(p, hub.box_min, hub.box_max) : (p - hub.c.start).norm();
+      };
       double gap = 0;
-      if (a.box) gap = PointBoxDistance(b.point, ca.box_min, ca.box_max);
-      else if (b.box) gap = PointBoxDistance(a.point, cb.box_min, cb.box_max);
+      if (a.box) gap = hub_gap(b.point, ca);
+      else if (b.box) gap = hub_gap(a.point, cb);
       else gap = (a.point - b.point).norm();
-      if (gap <= tolerance) candidates.push_back({gap, i, j, tolerance});
+      if (gap <= tolerance) candidates.push_back({gap, i, j, tolerance, a.box || b.box});
     }
   }
+  // Ends touching a fitting go to the fitting before two segments are
+  // joined directly; within each group the closest first.
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.hub != y.hub) return x.hub;
     return x.gap != y.gap ? x.gap < y.gap : std::pair(x.e1, x.e2) < std::pair(y.e1, y.e2);
   });
   AdjacencyResult result;

@@ -344,6 +344,54 @@ TEST(IfcDesignReader, RejectsUnsupportedSchemasFilesWithoutPipesAndBrokenReferen
   EXPECT_EQ(missing.error().code, ErrorCode::kNotFound);
 }
 
+// Undeclared fittings without body or ports: pipes ending at their origin.
+std::string UndeclaredFittings() {
+  IfcTestFile f("IFC4", "IFCSIUNIT(*,.LENGTHUNIT.,$,.METRE.)", "((0.,0.,0.))", "((0.,0.,0.))");
+  using R = IfcTestFile;
+  const auto pipe = [&](const char* name, const char* at, const char* z, double radius, double length) {
+    char prof[96], solid_args[32];
+    std::snprintf(prof, sizeof prof, "IFCCIRCLEPROFILEDEF(.AREA.,$,$,%.17g)", radius);
+    std::snprintf(solid_args, sizeof solid_args, ",%.17g)", length);
+    const int solid = f.Add("IFCEXTRUDEDAREASOLID(" + R::R(f.Add(prof)) + ",$," + R::R(f.Add("IFCDIRECTION((0.,0.,1.))")) + solid_args);
+    const std::string x = std::string(z) == "(0.,0.,1.)" ? "(1.,0.,0.)" : "(0.,0.,1.)";
+    f.Contain(f.Add("IFCPIPESEGMENT(" + f.Guid() + "," + R::R(f.owner) + ",'" + name + "',$,$," + R::R(f.Placement(at, z, x)) +
+                    "," + R::R(f.Shape(R::R(solid))) + ",$,.RIGIDSEGMENT.)"));
+  };
+  const auto fitting = [&](const char* name, const char* at) {
+    f.Contain(f.Add("IFCPIPEFITTING(" + f.Guid() + "," + R::R(f.owner) + ",'" + name + "',$,$," + R::R(f.Placement(at)) +
+                    ",$,$,.USERDEFINED.)"));
+  };
+  // Tee at (5,0,1): run along X, branch up.
+  fitting("tee", "((5.,0.,1.))");
+  pipe("run-in", "((3.,0.,1.))", "(1.,0.,0.)", 0.05, 2.0);
+  pipe("run-out", "((5.,0.,1.))", "(1.,0.,0.)", 0.05, 2.0);
+  pipe("branch", "((5.,0.,1.))", "(0.,0.,1.)", 0.03, 1.0);
+  // Reducer at (0,10,1): 0.05 in, 0.03 out along Y.
+  fitting("reducer", "((0.,10.,1.))");
+  pipe("big", "((0.,8.,1.))", "(0.,1.,0.)", 0.05, 2.0);
+  pipe("small", "((0.,10.,1.))", "(0.,1.,0.)", 0.03, 2.0);
+  return f.Text();
+}
+
+TEST(IfcDesignReader, UndeclaredFittingsTakeTheirKindFromTheirConnections) {
+  Result<DesignModel> m = Read(UndeclaredFittings());
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  ASSERT_EQ(m->components.size(), 7u);
+  EXPECT_EQ(m->connections.size(), 5u);
+  const DesignComponent* tee = ByName(*m, "tee");
+  ASSERT_NE(tee, nullptr);
+  EXPECT_EQ(tee->fitting, FittingKind::kTee);
+  ExpectNear(tee->start, {5.0, 0.0, 1.0}, kExact, "tee centre");
+  EXPECT_NEAR(tee->section.radius, 0.05, 1e-15);
+  EXPECT_NEAR(tee->section2.radius, 0.03, 1e-15);
+  const DesignComponent* reducer = ByName(*m, "reducer");
+  ASSERT_NE(reducer, nullptr);
+  EXPECT_EQ(reducer->fitting, FittingKind::kReducer);
+  EXPECT_NEAR(reducer->section.radius, 0.05, 1e-15);
+  EXPECT_NEAR(reducer->section2.radius, 0.03, 1e-15);
+  ExpectNear(reducer->start, {0.0, 10.0, 1.0}, kExact, "reducer at its placement (in-line axes do not meet)");
+}
+
 TEST(IfcDesignReader, AppliesConversionBasedUnitsAndTheMapConversion) {
   // Feet (IfcConversionBasedUnit of the metre), and an IfcMapConversion with
   // its CRS in metres, x axis turned 90 degrees.
