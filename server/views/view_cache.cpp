@@ -50,8 +50,10 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::Datase
   if (!path.ok()) return MakeError(path.error().code, what + ": " + path.error().message);
   auto cloud = ReadCloud(*path, what, progress.Sub(0.0, 0.6));
   if (!cloud.ok()) return cloud.error();
+  const auto read = std::chrono::steady_clock::now();
   auto lod = BuildViewLod(*cloud, options_.lod, progress.Sub(0.6, 0.9));
   if (!lod.ok()) return MakeError(lod.error().code, what + ": " + lod.error().message);
+  const auto structured = std::chrono::steady_clock::now();
   auto writer = blobs_.NewWriter();
   if (!writer.ok()) return writer.error();
   storage::BlobWriter& out = **writer;
@@ -67,9 +69,11 @@ Result<std::shared_ptr<const CachedView>> ViewCache::Build(const storage::Datase
   record.size = blob->size;
   if (auto st = store_.PutDerivedBlob(record); !st.ok()) return st.error();
   (void)store_.PruneDerivedBlobs(options_.cache_budget_bytes);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  spdlog::info("{}: view built ({} points, {} tiles, {} levels) in {:.2f} s", what, lod->order.size(),
-               lod->tiles.size(), lod->level_count, seconds);
+  const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
+  const auto now = std::chrono::steady_clock::now();
+  spdlog::info("{}: view built ({} points, {} tiles, {} levels) in {:.2f} s (read {:.2f} s, structure {:.2f} s, write {:.2f} s)",
+               what, lod->order.size(), lod->tiles.size(), lod->level_count, seconds(start, now), seconds(start, read),
+               seconds(read, structured), seconds(structured, now));
   return Load(record.key);
 }
 

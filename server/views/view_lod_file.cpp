@@ -24,29 +24,32 @@ uint32_t Bits(const ViewChannels& c) {
          (c.object_id ? kObjectId : 0u);
 }
 
-// Appends little-endian values to a buffer flushed into the sink.
+// Appends little-endian values to a fixed buffer flushed into the sink. A
+// value is stored in place (no vector growth per value): the channels of a
+// 20M-point view are ~120M values, and this loop was the view build's
+// largest single cost.
 class Encoder {
  public:
-  explicit Encoder(const ByteSink& sink) : sink_(sink) { buffer_.reserve(kSinkBuffer); }
+  explicit Encoder(const ByteSink& sink) : sink_(sink), buffer_(kSinkBuffer) {}
   template <typename T>
   void Put(T v) {
-    uint8_t bytes[sizeof(T)];
-    io::StoreLE(bytes, v);
-    buffer_.insert(buffer_.end(), bytes, bytes + sizeof(T));
-    if (buffer_.size() >= kSinkBuffer) (void)Flush();
+    if (used_ + sizeof(T) > buffer_.size()) (void)Flush();
+    io::StoreLE(buffer_.data() + used_, v);
+    used_ += sizeof(T);
   }
   void PutVec(const Eigen::Vector3d& v) {
     for (int i = 0; i < 3; ++i) Put<double>(v[i]);
   }
   Status Flush() {
-    if (status_.ok() && !buffer_.empty()) status_ = sink_(buffer_.data(), buffer_.size());
-    buffer_.clear();
+    if (status_.ok() && used_ > 0) status_ = sink_(buffer_.data(), used_);
+    used_ = 0;
     return status_;
   }
 
  private:
   const ByteSink& sink_;
   std::vector<uint8_t> buffer_;
+  size_t used_ = 0;
   Status status_;
 };
 
