@@ -87,8 +87,8 @@ class Deviator {
     std::vector<int> downstream;
   };
 
-  // The joint between two collinear main segments nearest the main's end,
-  // over all pipe runs, with the smallest downstream part.
+  // A joint between two collinear main segments, over all pipe runs, with
+  // the smallest downstream part of at least three components.
   std::optional<Joint> FindJoint() const {
     std::optional<Joint> best;
     for (size_t r = 0; r < l_.runs.size(); ++r) {
@@ -102,7 +102,10 @@ class Deviator {
         const double radius = ElbowRadius(a);
         if ((ca.end - ca.start).norm() < radius + 0.4 || (cb.end - cb.start).norm() < radius + 0.4) continue;
         Joint j{static_cast<int>(r), a, b, Downstream(b, a)};
-        if (!best || j.downstream.size() < best->downstream.size()) best = j;
+        // The smallest part that still turns a corner (the tail elbow and
+        // beyond), so the reroute moves a few components, not half a run.
+        const auto rank = [](const Joint& x) { return x.downstream.size() >= 3 ? x.downstream.size() : 1000 - x.downstream.size(); };
+        if (!best || rank(j) < rank(*best)) best = j;
       }
     }
     return best;

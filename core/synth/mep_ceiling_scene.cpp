@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/bim/ifc4_mep_design_writer.h"
 #include "core/synth/mep_as_built.h"
@@ -64,7 +65,10 @@ Result<Planned> Plan(const MepCeilingOptions& o, uint64_t seed) {
     Rng rng(DeriveSeed(seed, 0x64657669ULL, static_cast<uint64_t>(attempt)));
     auto as_built = ApplyMepDeviations(layout, o, rng);
     if (!as_built) {
-      last = as_built.error();
+      // The floor is too small for what was asked: the caller's to change.
+      last = MakeError(ErrorCode::kInvalidArgument, as_built.error().message +
+                                                        " (a larger width_m / depth_m, more components, or reroute / "
+                                                        "missing / extra off)");
       continue;
     }
     return Planned{std::move(layout), std::move(as_built).value()};
@@ -139,6 +143,10 @@ Result<MepCeilingScene> BuildMepCeilingScene(const MepCeilingOptions& options, u
   auto text = bim::WriteIfc4MepDesign(GlobalDesign(layout, options.origin), info, &out.design);
   if (!text) return MakeError(ErrorCode::kInternal, "mep ceiling: design IFC: " + text.error().message);
   out.design_ifc = std::move(text).value();
+  // The hangers are in the file (IfcBuildingElementProxy 'hanger') but not
+  // structure a design reader returns: walls, columns, beams and slabs are.
+  std::erase_if(out.design.structure,
+                [](const bim::StructuralElement& e) { return e.kind == bim::StructureKind::kOther; });
   if (!progress.Update("mep layout", 1.0)) return MakeError(ErrorCode::kCancelled, "mep ceiling: cancelled");
 
   MepSceneIds ids;

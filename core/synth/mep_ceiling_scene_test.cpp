@@ -9,8 +9,10 @@
 #include <numeric>
 #include <set>
 
+#include "core/bim/ifc_design_reader.h"
 #include "core/bim/mep_component_geometry.h"
 #include "core/bim/web_ifc_test_util.h"
+#include "core/synth/mep_layout.h"
 #include "core/synth/mep_scene_builder.h"
 #include "core/synth/mep_truth_json.h"
 #include "tests/support/test_support.h"
@@ -146,7 +148,13 @@ TEST(MepCeilingScene, DefaultsGiveFiftyToTwoHundredComponentsOfEveryKind) {
   EXPECT_GE(structure[bim::StructureKind::kColumn], 4);
   EXPECT_GE(structure[bim::StructureKind::kBeam], 4);
   EXPECT_EQ(structure[bim::StructureKind::kSlab], 2);
-  EXPECT_GE(structure[bim::StructureKind::kOther], 20);  // hanger rods and struts
+  EXPECT_EQ(structure[bim::StructureKind::kOther], 0);  // hangers are in the IFC, not in the structure
+  EXPECT_GE(std::count(s.design_ifc.begin(), s.design_ifc.end(), '\n'), 1000);
+  size_t hangers = 0;
+  for (size_t at = s.design_ifc.find("'hanger'"); at != std::string::npos; at = s.design_ifc.find("'hanger'", at + 1)) {
+    ++hangers;
+  }
+  EXPECT_GE(hangers, 20u);  // IfcBuildingElementProxy rods and struts
 }
 
 TEST(MepCeilingScene, EveryDeviationKindAsAsked) {
@@ -168,7 +176,7 @@ TEST(MepCeilingScene, EveryDeviationKindAsAsked) {
   EXPECT_EQ(segments, 2);
   // The rerouted run keeps its GUIDs; its lowered part sits below the design.
   const auto rerouted = Count(s, MepTruthStatus::kRerouted);
-  ASSERT_GE(rerouted.size(), 2u);
+  ASSERT_GE(rerouted.size(), 3u);  // the joint's two segments and what lies beyond
   int lowered = 0;
   for (size_t i : rerouted) {
     EXPECT_EQ(s.truth[i].guid, s.design.components[i].guid);
@@ -291,22 +299,13 @@ TEST(MepCeilingScene, ClassesAndObjectIdsAgree) {
   EXPECT_LT(s.scan.size(), 1.25 * SmallScan().target_points);
 }
 
-Eigen::AlignedBox3d Box(const bim::StructuralElement& e) {
-  Eigen::AlignedBox3d b;
-  for (int k = 0; k < 8; ++k) {
-    const Vector3d sign((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
-    b.extend(Vector3d(e.centre + e.axes * sign.cwiseProduct(e.half_extents)));
-  }
-  return b;
-}
-
 TEST(MepCeilingScene, InstalledComponentsClearTheStructureAndEachOther) {
   const MepCeilingScene& s = DefaultScene();
   std::vector<Eigen::AlignedBox3d> structure;
   for (const auto& e : s.design.structure) {
     if (e.kind == bim::StructureKind::kWall || e.kind == bim::StructureKind::kColumn ||
         e.kind == bim::StructureKind::kBeam) {
-      structure.push_back(Box(e));
+      structure.push_back(BoxOf(e));
     }
   }
   std::vector<std::pair<std::string, Eigen::AlignedBox3d>> installed;
@@ -425,6 +424,39 @@ TEST(MepCeilingScene, WebIfcReadsTheDesignWithItsGuidsPortsAndConnections) {
   for (const auto& e : seen["elements"]) guids.insert(e["globalId"].get<std::string>());
   for (const auto& c : s.design.components) EXPECT_TRUE(guids.count(c.guid)) << c.name;
   for (const auto& e : s.design.structure) EXPECT_TRUE(guids.count(e.guid));
+}
+
+TEST(MepCeilingScene, TheProjectsIfcReaderGivesBackTheSceneDesign) {
+  const MepCeilingScene& s = DefaultScene();
+  auto file = bim::Step21File::Parse(s.design_ifc, "design.ifc");
+  ASSERT_TRUE(file.ok()) << file.error().ToString();
+  auto read = bim::ReadIfcDesign(*file);
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  const bim::DesignModel& d = s.design;
+  EXPECT_EQ(read->schema, "IFC4");
+  ASSERT_EQ(read->components.size(), d.components.size());
+  std::map<std::string, const bim::DesignComponent*> by_guid;
+  for (const auto& c : read->components) by_guid[c.guid] = &c;
+  for (const auto& c : d.components) {
+    ASSERT_TRUE(by_guid.count(c.guid)) << c.name;
+    const bim::DesignComponent& r = *by_guid[c.guid];
+    EXPECT_EQ(r.step_id, c.step_id) << c.name;
+    EXPECT_EQ(r.kind, c.kind) << c.name;
+    EXPECT_EQ(r.fitting, c.fitting) << c.name;
+    EXPECT_EQ(r.section.shape, c.section.shape) << c.name;
+    EXPECT_NEAR(r.section.radius, c.section.radius, 1e-9) << c.name;
+    EXPECT_NEAR(r.section.width, c.section.width, 1e-9) << c.name;
+    EXPECT_LT((r.start - c.start).norm(), 1e-3) << c.name;
+    EXPECT_LT((r.end - c.end).norm(), 1e-3) << c.name;
+    ASSERT_EQ(r.ports.size(), c.ports.size()) << c.name;
+    for (size_t k = 0; k < c.ports.size(); ++k) {
+      EXPECT_EQ(r.ports[k].step_id, c.ports[k].step_id);
+      EXPECT_LT((r.ports[k].position - c.ports[k].position).norm(), 1e-6);
+    }
+  }
+  EXPECT_EQ(read->connections.size(), d.connections.size());
+  for (const auto& c : read->connections) EXPECT_EQ(c.source, bim::ConnectionSource::kPorts);
+  EXPECT_EQ(read->structure.size(), d.structure.size());  // walls, columns, beams, slabs; hangers are proxies
 }
 
 TEST(MepCeilingScene, TruthJsonHoldsEveryComponentAndTheTransform) {

@@ -15,7 +15,7 @@ using Eigen::Vector3d;
 
 constexpr int kMaxRuns = 40;
 constexpr int kLaneAttempts = 40;
-constexpr double kMinMain = 5.0;        // shorter mains are not worth a run
+constexpr double kMinMain = 5.0;        // shorter mains are not worth a run (small floors: half their extent)
 constexpr double kTailRoom = 3.0;       // last tee this far before the main's end
 constexpr double kWallGap = 0.6;        // first piece this far from the wall
 
@@ -81,7 +81,7 @@ class RunPlanner {
       const Vector3d dir = (along_x ? Vector3d::UnitX() : Vector3d::UnitY()) * (forward ? 1.0 : -1.0);
       MepRunRouter main(l_, run, size, start, dir, true);
       const double length = main.FreeLength(extent - 2 * kWallGap);
-      if (length < kMinMain) continue;
+      if (length < std::min(kMinMain, 0.5 * extent)) continue;
       return BuildMain(run, main, length);
     }
     return false;
