@@ -64,15 +64,28 @@ std::vector<Face> PlanarFaces(const PointCloud& cloud, const CloudScale& scale,
   return faces;
 }
 
-// The height of the bottom plane beside a vertical face: the horizontal
-// face nearest below its lower edge (region growing loses the edge band,
-// a few spacings wide, so the face's lowest points are above the bottom).
-std::optional<double> BottomHeight(const Face& side, const std::vector<Face>& faces, double window) {
+// The height of the bottom plane beside a vertical face: of the horizontal
+// faces at most `window` below its lower edge (region growing loses the
+// edge band, and pipes below hide the lower part of a side), the one with
+// the most points beside the face's middle, within max_side of its plane.
+std::optional<double> BottomHeight(const PointCloud& cloud, const Face& side, const std::vector<Face>& faces,
+                                   double window, double max_side) {
   std::optional<double> best;
+  size_t best_count = 0;
+  const double margin = 0.1 * (side.t1 - side.t0);
   for (const Face& h : faces) {
     const double z = h.plane.centroid.z();
     if (!h.horizontal || z > side.z0 + 0.01 || z < side.z0 - window) continue;
-    if (!best || z > *best) best = z;
+    size_t count = 0;
+    for (const uint32_t i : *h.points) {
+      const Vector3d p = cloud.positions()[i].cast<double>();
+      const double t = side.axis.dot(p);
+      if (t >= side.t0 + margin && t <= side.t1 - margin && std::abs(side.plane.Distance(p)) < max_side) ++count;
+    }
+    if (count > best_count) {
+      best_count = count;
+      best = z;
+    }
   }
   return best;
 }
@@ -177,7 +190,9 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
                                            const std::vector<Face>& faces, const DuctSearch& search) {
   if (side.t1 - side.t0 < 0.15 || side.z1 - side.z0 < 0.5 * search.min_side_m) return std::nullopt;
   const double tol = std::max(3.0 * scale.noise, 0.004);
-  const auto bottom_z = BottomHeight(side, faces, std::max(0.03, 5.0 * scale.spacing));
+  // Pipes below a duct hide the lower part of its sides from the stations:
+  // the bottom may lie well below a side's lowest points.
+  const auto bottom_z = BottomHeight(cloud, side, faces, std::max(0.15, 5.0 * scale.spacing), search.max_side_m);
   if (!bottom_z) return std::nullopt;
   const std::vector<Eigen::Vector2d> bottom = BottomPoints(cloud, side, *bottom_z, tol);
   if (bottom.size() < 30) return std::nullopt;
