@@ -544,7 +544,7 @@ Result<DesignModel> ReadIfcDesign(const Step21File& file, const IfcDesignReadOpt
   model.schema = *schema;
   model.length_unit_m = view.length_unit_m();
   int skipped = 0;
-  if (Status st = ConnectByPorts(view, index, rcs, model.connections, skipped); !st.ok()) return st.error();
+  if (Status st = ConnectByPorts(view, rcs, model.connections, skipped); !st.ok()) return st.error();
   const int port_connections = static_cast<int>(model.connections.size());
   const AdjacencyResult adj = ConnectByAdjacency(rcs, options.min_adjacency_tolerance_m,
                                                  options.adjacency_radius_fraction, model.connections);

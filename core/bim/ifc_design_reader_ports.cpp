@@ -118,8 +118,8 @@ Status ReadPorts(const IfcModelView& view, const std::unordered_map<int64_t, int
   return Status::Ok();
 }
 
-Status ConnectByPorts(const IfcModelView& view, const std::unordered_map<int64_t, int>& /*index*/,
-                      std::vector<ReaderComponent>& components, std::vector<DesignConnection>& out, int& skipped) {
+Status ConnectByPorts(const IfcModelView& view, std::vector<ReaderComponent>& components,
+                      std::vector<DesignConnection>& out, int& skipped) {
   std::unordered_map<int64_t, std::pair<int, size_t>> owner;  // port -> (component, port index)
   for (size_t i = 0; i < components.size(); ++i)
     for (size_t k = 0; k < components[i].c.ports.size(); ++k)

@@ -34,8 +34,8 @@ Status ReadPorts(const IfcModelView& view, const std::unordered_map<int64_t, int
 
 // IfcRelConnectsPorts whose two ports belong to two components -> kPorts
 // connections (marks those ports connected). Counts the others in `skipped`.
-Status ConnectByPorts(const IfcModelView& view, const std::unordered_map<int64_t, int>& index,
-                      std::vector<ReaderComponent>& components, std::vector<DesignConnection>& out, int& skipped);
+Status ConnectByPorts(const IfcModelView& view, std::vector<ReaderComponent>& components,
+                      std::vector<DesignConnection>& out, int& skipped);
 
 struct AdjacencyResult {
   int added = 0;

@@ -10,6 +10,7 @@
 #include "core/bim/ifc_design_reader_frames.h"
 #include "core/bim/ifc_guid.h"
 #include "core/bim/step21_text.h"
+#include "core/io/base/file_writer.h"
 
 namespace asbuilt::bim {
 namespace {
@@ -495,6 +496,16 @@ class UpdateWriter {
 Result<std::string> WriteUpdatedIfc(const Step21File& original, const DesignModel& design,
                                     std::span<const ComponentUpdate> updates, const IfcUpdateOptions& options) {
   return UpdateWriter(original, design, options).Run(updates);
+}
+
+Status WriteUpdatedIfcFile(const std::string& path, const Step21File& original, const DesignModel& design,
+                           std::span<const ComponentUpdate> updates, const IfcUpdateOptions& options) {
+  Result<std::string> text = WriteUpdatedIfc(original, design, updates, options);
+  if (!text.ok()) return text.error();
+  auto writer = io::FileWriter::Create(path);
+  if (!writer.ok()) return writer.error();
+  (*writer)->Write(*text);
+  return (*writer)->Commit();
 }
 
 }  // namespace asbuilt::bim

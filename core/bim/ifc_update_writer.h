@@ -46,4 +46,9 @@ struct IfcUpdateOptions {
 Result<std::string> WriteUpdatedIfc(const Step21File& original, const DesignModel& design,
                                     std::span<const ComponentUpdate> updates, const IfcUpdateOptions& options = {});
 
+// The same, written to `path` atomically (temporary + fsync + rename);
+// kIoError naming the path when it cannot be written.
+Status WriteUpdatedIfcFile(const std::string& path, const Step21File& original, const DesignModel& design,
+                           std::span<const ComponentUpdate> updates, const IfcUpdateOptions& options = {});
+
 }  // namespace asbuilt::bim

@@ -206,6 +206,20 @@ TEST(IfcUpdateWriter, NoUpdatesGiveTheSameBytes) {
   EXPECT_EQ(*text, file->text());
 }
 
+TEST(IfcUpdateWriter, WritesTheFileAtomicallyOrNamesThePath) {
+  Result<Step21File> file = Step21File::Parse(Design("IFC2X3"));
+  ASSERT_TRUE(file.ok());
+  Result<DesignModel> design = ReadIfcDesign(*file);
+  ASSERT_TRUE(design.ok());
+  TempDir dir;
+  ASSERT_TRUE(WriteUpdatedIfcFile(dir.File("updated.ifc"), *file, *design, {}).ok());
+  EXPECT_EQ(ReadFile(dir.File("updated.ifc")), file->text());
+  const Status bad = WriteUpdatedIfcFile("/nonexistent-dir/updated.ifc", *file, *design, {});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().code, ErrorCode::kIoError);
+  EXPECT_NE(bad.error().message.find("/nonexistent-dir/updated.ifc"), std::string::npos) << bad.error().message;
+}
+
 TEST(IfcUpdateWriter, RejectsUpdatesThatDoNotFit) {
   Result<Step21File> file = Step21File::Parse(Design("IFC4"));
   ASSERT_TRUE(file.ok());
