@@ -393,3 +393,53 @@ TEST(IfcUpdateWriterRealData, RealFilesWriteBackByteIdenticalAndStatusOnlyUpdate
 
 }  // namespace
 }  // namespace asbuilt::bim
+
+namespace asbuilt::bim {
+namespace {
+
+TEST(IfcUpdateWriterRealData, CorrectedRealSegmentsReadBackWhereTheyWereMoved) {
+  ASBUILT_REQUIRE_REAL_DATA(heating, "ifc2x3-dds-heating/Heizung_080729.Ifc");
+  const fs::path tricad = heating.parent_path().parent_path() / "ifc4-tricad-heat-exchanger/B01_2_HeatExchanger_Pipes.ifc";
+  for (const fs::path& path : {heating, tricad}) {
+    Result<Step21File> file = Step21File::Read(path.string());
+    ASSERT_TRUE(file.ok()) << file.error().message;
+    Result<DesignModel> design = ReadIfcDesign(*file);
+    ASSERT_TRUE(design.ok()) << design.error().message;
+    std::vector<ComponentUpdate> updates;
+    for (const DesignComponent& c : design->components) {
+      if (c.kind != DesignKind::kPipeSegment || updates.size() == 3) continue;
+      ComponentUpdate u;
+      u.status = UpdateStatus::kCorrected;
+      u.design_step_id = c.step_id;
+      u.guid = c.guid;
+      u.start = c.start + Eigen::Vector3d(0.011, -0.022, 0.033);
+      u.end = c.end + Eigen::Vector3d(-0.014, 0.025, -0.036);
+      u.deviation = 0.05;
+      u.confidence = 0.9;
+      updates.push_back(u);
+    }
+    ASSERT_EQ(updates.size(), 3u);
+    Result<std::string> text = WriteUpdatedIfc(*file, *design, updates);
+    ASSERT_TRUE(text.ok()) << text.error().message;
+    Result<Step21File> again = Step21File::Parse(*text, "corrected.ifc");
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    Result<DesignModel> reread = ReadIfcDesign(*again);
+    ASSERT_TRUE(reread.ok()) << reread.error().message;
+    ASSERT_EQ(reread->components.size(), design->components.size());
+    for (const ComponentUpdate& u : updates) {
+      const DesignComponent* c = nullptr;
+      for (const DesignComponent& r : reread->components)
+        if (r.guid == u.guid) c = &r;
+      ASSERT_NE(c, nullptr);
+      EXPECT_LT((c->start - u.start).norm(), 1e-9) << path << " " << u.guid;
+      EXPECT_LT((c->end - u.end).norm(), 1e-9) << path << " " << u.guid;
+      const DesignComponent* before = nullptr;
+      for (const DesignComponent& d : design->components)
+        if (d.guid == u.guid) before = &d;
+      EXPECT_NEAR(c->section.radius, before->section.radius, 1e-12) << path;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace asbuilt::bim
