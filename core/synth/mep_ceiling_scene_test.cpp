@@ -270,6 +270,36 @@ TEST(MepCeilingScene, ScanPointsLieOnTheirAsBuiltSurfaces) {
   EXPECT_GE(moved_checked, 3);
 }
 
+TEST(MepCeilingScene, NoiseFreePointsLieWithinAMillimetreOfTheTruthAtGeoreferencedCoordinates) {
+  // Float offsets, the scanner frame's large translation and the truth's
+  // global coordinates together keep 1 mm: with no range noise every point
+  // of a component is within 1 mm of its as-built surface.
+  MepCeilingOptions o;
+  o.target_points = 60'000;
+  o.stations = 3;
+  o.noise_m = 0.0;
+  o.outlier_fraction = 0.0;
+  o.origin = Vector3d(512345.678, 4098765.432, 321.5);
+  auto s = BuildMepCeilingScene(o, 5);
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  std::map<int32_t, const MepTruthComponent*> by_object;
+  for (const auto& t : s->truth) by_object[t.object_id] = &t;
+  std::map<int32_t, bim::ComponentSolids> solids;
+  size_t checked = 0;
+  double worst = 0.0;
+  for (size_t i = 0; i < s->scan.size(); ++i) {
+    const int32_t id = s->scan.object_ids()[i];
+    if (id < 0 || !by_object.count(id)) continue;
+    if (!solids.count(id)) solids[id] = bim::SolidsOf(by_object[id]->as_built).value();
+    worst = std::max(worst, bim::DistanceToSolids(solids[id], s->scan_to_design * s->scan.GlobalPosition(i)));
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_LT(worst, 1e-3);
+  RecordProperty("worst_um", std::to_string(static_cast<int>(worst * 1e6)));
+  EXPECT_GT(s->scan.origin().x(), 500000.0);
+}
+
 TEST(MepCeilingScene, ClassesAndObjectIdsAgree) {
   const MepCeilingScene& s = DefaultScene();
   ASSERT_EQ(s.point_class.size(), s.scan.size());
