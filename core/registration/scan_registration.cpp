@@ -316,6 +316,7 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
   const AlignmentQuality coarse_quality =
       EvaluateAlignment(*source, target, coarse.local, r.icp_max_distance, options.threads);
   report.coarse = StepFrom(coarse.method, coarse_quality, coarse.iterations, SecondsSince(coarse_start));
+  report.coarse_scan_to_design = ToGlobal(coarse.local, scan_origin, design_origin);
   if (coarse_quality.fitness < options.min_overlap_fraction || coarse_quality.correspondences < 6) {
     return NoOverlap(coarse_quality, options.min_overlap_fraction);
   }

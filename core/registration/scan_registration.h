@@ -85,6 +85,7 @@ struct RegistrationStep {
 
 struct RegistrationReport {
   Eigen::Isometry3d scan_to_design = Eigen::Isometry3d::Identity();  // global scan -> global design
+  Eigen::Isometry3d coarse_scan_to_design = Eigen::Isometry3d::Identity();  // the same after the coarse step
   RegistrationMode mode = RegistrationMode::kFgrIcp;
   std::string method;           // e.g. "fgr+icp"
   RegistrationStep coarse;      // after FGR / RANSAC / the initial pose
