@@ -94,6 +94,35 @@ TEST(MepCeilingScene, OptionErrorsNameTheOption) {
   refused(o, "origin");
 }
 
+TEST(MepCeilingScene, OptionsAtTheirLimitsBuildOrRefuseAsInvalid) {
+  struct Case {
+    double width, depth, storey, max_shift;
+    int components, stations;
+  };
+  for (const Case& c : {Case{6, 6, 2.5, 0.15, 10, 1}, Case{6, 12, 4, 0.15, 30, 2}, Case{30, 8, 10, 0.15, 60, 3},
+                        Case{24, 16, 2.5, 0.15, 120, 2}, Case{24, 16, 4, 1.0, 120, 2}, Case{80, 60, 4, 0.0, 400, 4}}) {
+    MepCeilingOptions o;
+    o.width_m = c.width;
+    o.depth_m = c.depth;
+    o.storey_height_m = c.storey;
+    o.min_shift_m = std::min(o.min_shift_m, c.max_shift);
+    o.max_shift_m = c.max_shift;
+    o.components = c.components;
+    o.stations = c.stations;
+    o.target_points = 10'000;
+    auto r = BuildMepCeilingScene(o, 21);
+    const std::string what = std::to_string(c.width) + " x " + std::to_string(c.depth) + " x " + std::to_string(c.storey);
+    if (!r.ok()) {
+      EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument) << what << ": " << r.error().ToString();
+      continue;
+    }
+    EXPECT_EQ(Count(*r, MepTruthStatus::kMissing).size(), 1u) << what;
+    EXPECT_EQ(Count(*r, MepTruthStatus::kExtra).size(), 4u) << what;
+    EXPECT_GT(r->scan.size(), 5'000u) << what;
+    EXPECT_LE(r->design.components.size(), static_cast<size_t>(c.components) + 12) << what;
+  }
+}
+
 TEST(MepCeilingScene, CancelledByProgress) {
   const Progress cancel([](std::string_view, double) { return false; });
   auto r = BuildMepCeilingScene(SmallScan(), 3, cancel);

@@ -13,7 +13,7 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kProbeStepDeg = 2.0;
-constexpr double kStationHeight = 1.5;
+constexpr double kStationHeight = 1.5;  // tripod; lower under a low MEP zone
 
 bool StationClear(const MepLayout& layout, const Vector3d& at) {
   const auto near = [&](const Eigen::AlignedBox3d& b) {
@@ -43,18 +43,19 @@ std::vector<Vector3d> MepStations(const MepLayout& layout, int count, Rng& rng) 
   const int rows = (count + columns - 1) / columns;
   std::vector<Vector3d> stations;
   const int cells = columns * rows;
+  const double height = std::max(0.5, std::min(kStationHeight, layout.zone_bottom - 0.4));
   for (int k = 0; k < count; ++k) {
     // Spread the stations evenly over the cells when they do not fill them.
     const int cell = static_cast<int>(static_cast<int64_t>(k) * cells / count);
     const int row = cell / columns;
     const int column = (row % 2 == 0) ? cell % columns : columns - 1 - cell % columns;
     const double cw = w / columns, ch = d / rows;
-    Vector3d at(0.8 + (column + 0.5) * cw, 0.8 + (row + 0.5) * ch, kStationHeight);
+    Vector3d at(0.8 + (column + 0.5) * cw, 0.8 + (row + 0.5) * ch, height);
     for (int attempt = 0; attempt < 50; ++attempt) {
       const double spread = attempt < 25 ? 0.3 : 0.5;
       const Vector3d tried(0.8 + (column + 0.5 + rng.Uniform(-spread, spread)) * cw,
                            0.8 + (row + 0.5 + rng.Uniform(-spread, spread)) * ch,
-                           kStationHeight + rng.Uniform(-0.05, 0.05));
+                           height + rng.Uniform(-0.05, 0.05));
       if (StationClear(layout, tried)) {
         at = tried;
         break;
