@@ -10,6 +10,7 @@
 #include "core/bim/ifc_design_reader.h"
 #include "core/bim/ifc_design_reader_frames.h"
 #include "core/bim/ifc_design_reader_test_files.h"
+#include "core/bim/web_ifc_test_util.h"
 #include "tests/support/test_support.h"
 
 namespace asbuilt::bim {
@@ -257,45 +258,11 @@ TEST(IfcUpdateWriter, RejectsUpdatesThatDoNotFit) {
   EXPECT_EQ(text.error().code, ErrorCode::kUnsupportedFormat);
 }
 
-// --- web-ifc (npm) as the independent reader --------------------------------
+// --- web-ifc (npm) as the independent reader (web_ifc_test_util.h) -----------
 
-bool OnPath(const char* tool) {
-  std::string command = "command -v ";
-  command += tool;
-  command += " >/dev/null 2>&1";
-  return std::system(command.c_str()) == 0;
+nlohmann::json Inventory(const std::string& ifc, const TempDir& dir) {
+  return testing::RunWebIfcScript("ifc_inventory.js", ifc, dir);
 }
-
-// The pinned web-ifc of tests/ifc_js installed once into the build folder
-// (the same cache the IFC4 writer's tests use). Empty on success, else why not.
-std::string WebIfcReady() {
-  if (!OnPath("node") || !OnPath("npm")) return "node/npm not installed";
-  const fs::path cache = ASBUILT_IFC_JS_CACHE;
-  if (fs::exists(cache / "node_modules/web-ifc/package.json")) return {};
-  fs::create_directories(cache);
-  for (const char* f : {"package.json", "package-lock.json"})
-    fs::copy_file(fs::path(ASBUILT_IFC_JS_DIR) / f, cache / f, fs::copy_options::overwrite_existing);
-  const std::string command = "cd '" + cache.string() +
-                              "' && flock .install.lock sh -c '[ -f node_modules/web-ifc/package.json ] || "
-                              "npm ci --no-audit --no-fund --loglevel=error' > npm.log 2>&1";
-  if (std::system(command.c_str()) != 0) return "npm ci failed (offline?)";
-  return {};
-}
-
-nlohmann::json Inventory(const std::string& ifc, const TempDir& dir, const std::string& tag) {
-  const std::string out = dir.File(tag + ".json"), err = dir.File(tag + ".err");
-  std::string command = "NODE_PATH='";
-  command += (fs::path(ASBUILT_IFC_JS_CACHE) / "node_modules").string();
-  command += "' node '" ASBUILT_IFC_JS_DIR "/ifc_inventory.js' '" + ifc + "' > '" + out + "' 2> '" + err + "'";
-  const int rc = std::system(command.c_str());
-  EXPECT_EQ(rc, 0) << ReadFile(err);
-  if (rc != 0) return {};
-  return nlohmann::json::parse(ReadFile(out));
-}
-
-#define REQUIRE_WEB_IFC()                                   \
-  if (const std::string why = WebIfcReady(); !why.empty()) \
-  GTEST_SKIP() << "web-ifc unavailable: " << why
 
 // web-ifc sees the original's GlobalIds and property sets in the updated
 // file, plus only the new property sets / relations / extras.
@@ -321,8 +288,8 @@ TEST(IfcUpdateWriterWebIfc, SeesTheSameObjectsTheNewPsetsTheExtraAndTheCorrected
     Updated u = Apply(schema);
     WriteFile(dir.File("design.ifc"), u.original.text());
     WriteFile(dir.File("updated.ifc"), u.text);
-    const nlohmann::json before = Inventory(dir.File("design.ifc"), dir, "before");
-    const nlohmann::json after = Inventory(dir.File("updated.ifc"), dir, "after");
+    const nlohmann::json before = Inventory(dir.File("design.ifc"), dir);
+    const nlohmann::json after = Inventory(dir.File("updated.ifc"), dir);
     ASSERT_FALSE(before.empty());
     ASSERT_FALSE(after.empty());
     EXPECT_EQ(after["schema"], schema);
@@ -347,7 +314,7 @@ TEST(IfcUpdateWriterWebIfc, SeesTheSameObjectsTheNewPsetsTheExtraAndTheCorrected
 TEST(IfcUpdateWriterRealData, RealFilesWriteBackByteIdenticalAndStatusOnlyUpdatesKeepEverything) {
   ASBUILT_REQUIRE_REAL_DATA(heating, "ifc2x3-dds-heating/Heizung_080729.Ifc");
   const fs::path tricad = heating.parent_path().parent_path() / "ifc4-tricad-heat-exchanger";
-  const bool web_ifc = WebIfcReady().empty();
+  const bool web_ifc = testing::EnsureWebIfc().empty();
   for (const fs::path& path : {heating, tricad / "B01_2_HeatExchanger_Pipes.ifc", tricad / "B01_3_HeatExchanger_noPorts.ifc",
                                tricad / "B01_4_HeatExchanger_noConnection.ifc", tricad / "B01_5_HeatExchanger_mixConnection.ifc"}) {
     Result<Step21File> file = Step21File::Read(path.string());
@@ -379,8 +346,8 @@ TEST(IfcUpdateWriterRealData, RealFilesWriteBackByteIdenticalAndStatusOnlyUpdate
     if (!web_ifc || (path != heating && path.filename() != "B01_2_HeatExchanger_Pipes.ifc")) continue;
     TempDir dir;
     WriteFile(dir.File("flagged.ifc"), *flagged);
-    const nlohmann::json before = Inventory(path.string(), dir, "before");
-    const nlohmann::json after = Inventory(dir.File("flagged.ifc"), dir, "after");
+    const nlohmann::json before = Inventory(path.string(), dir);
+    const nlohmann::json after = Inventory(dir.File("flagged.ifc"), dir);
     ASSERT_FALSE(before.empty());
     ExpectSameObjectsPlusUpdates(before, after, updates.size());
     for (auto it = before["counts"].begin(); it != before["counts"].end(); ++it) {
