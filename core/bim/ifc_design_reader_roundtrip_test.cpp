@@ -1,6 +1,8 @@
 // The reader against the project's own IFC4 MEP writer
 // (ifc4_mep_design_writer.h): a DesignModel written and read back gives the
-// same components, sections, end points, port connections and structure.
+// same components, sections, end points, port connections and structure;
+// and, georeferenced, corrections written by the updater read back in map
+// coordinates.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +13,7 @@
 
 #include "core/bim/ifc4_mep_design_writer.h"
 #include "core/bim/ifc_design_reader.h"
+#include "core/bim/ifc_update_writer.h"
 
 namespace asbuilt::bim {
 namespace {
@@ -162,6 +165,67 @@ TEST(IfcDesignReaderRoundTrip, TheMepWritersDesignReadsBackTheSame) {
       ASSERT_GE(match, 0) << i;
       EXPECT_NEAR(r.half_extents[k], w.half_extents[match], 1e-9) << i;
     }
+  }
+}
+
+}  // namespace
+}  // namespace asbuilt::bim
+
+namespace asbuilt::bim {
+namespace {
+
+// Map coordinates end to end: a design written with an IfcMapConversion
+// (x = 500000 m), read, corrected, written and read again keeps the
+// as-built end points to far below a millimetre.
+TEST(IfcDesignReaderRoundTrip, GeoreferencedCorrectionsKeepMapCoordinates) {
+  MepRun run;
+  IfcMepDesignInfo info;
+  info.project.origin = run.origin;
+  info.project.crs = "EPSG:32633";
+  info.project.guid_key = "reader-roundtrip-georef";
+  Result<std::string> text = WriteIfc4MepDesign(run.model, info);
+  ASSERT_TRUE(text.ok()) << text.error().message;
+  ASSERT_NE(text->find("IFCMAPCONVERSION"), std::string::npos);
+  Result<Step21File> file = Step21File::Parse(*text, "georef.ifc");
+  ASSERT_TRUE(file.ok());
+  Result<DesignModel> design = ReadIfcDesign(*file);
+  ASSERT_TRUE(design.ok()) << design.error().message;
+  std::vector<ComponentUpdate> updates;
+  for (const DesignComponent& c : design->components) {
+    ComponentUpdate u;
+    u.status = UpdateStatus::kCorrected;
+    u.design_step_id = c.step_id;
+    u.guid = c.guid;
+    u.kind = c.kind;
+    u.start = c.start + Vector3d(0.0123, -0.0456, 0.0789);
+    u.end = c.kind == DesignKind::kPipeSegment || c.kind == DesignKind::kDuctSegment ? Vector3d(c.end + Vector3d(-0.031, 0.042, -0.053))
+                                                                                       : u.start;
+    updates.push_back(u);
+  }
+  Result<std::string> updated = WriteUpdatedIfc(*file, *design, updates);
+  ASSERT_TRUE(updated.ok()) << updated.error().message;
+  Result<Step21File> again = Step21File::Parse(*updated, "georef-updated.ifc");
+  ASSERT_TRUE(again.ok());
+  Result<DesignModel> reread = ReadIfcDesign(*again);
+  ASSERT_TRUE(reread.ok()) << reread.error().message;
+  ASSERT_EQ(reread->components.size(), design->components.size());
+  for (size_t i = 0; i < updates.size(); ++i) {
+    const DesignComponent& c = reread->components[i];
+    ASSERT_EQ(c.guid, updates[i].guid);
+    if (c.kind != DesignKind::kPipeSegment && c.kind != DesignKind::kDuctSegment) continue;
+    EXPECT_GT(c.start.x(), 500000.0);
+    EXPECT_LT((c.start - updates[i].start).norm(), 1e-8) << c.name;
+    EXPECT_LT((c.end - updates[i].end).norm(), 1e-8) << c.name;
+  }
+  // Fittings keep their body and move with their placement: their ports moved by the correction.
+  for (size_t i = 0; i < updates.size(); ++i) {
+    const DesignComponent& before = design->components[i];
+    if (before.kind == DesignKind::kPipeSegment || before.kind == DesignKind::kDuctSegment) continue;
+    const DesignComponent& after = reread->components[i];
+    ASSERT_EQ(after.ports.size(), before.ports.size());
+    for (size_t k = 0; k < before.ports.size(); ++k)
+      EXPECT_LT((after.ports[k].position - before.ports[k].position - Vector3d(0.0123, -0.0456, 0.0789)).norm(), 1e-8)
+          << before.name;
   }
 }
 
