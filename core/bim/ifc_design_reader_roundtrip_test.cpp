@@ -216,6 +216,11 @@ TEST(IfcDesignReaderRoundTrip, GeoreferencedCorrectionsKeepMapCoordinates) {
     EXPECT_GT(c.start.x(), 500000.0);
     EXPECT_LT((c.start - updates[i].start).norm(), 1e-8) << c.name;
     EXPECT_LT((c.end - updates[i].end).norm(), 1e-8) << c.name;
+    const DesignSection& was = design->components[i].section;
+    EXPECT_EQ(c.section.shape, was.shape) << c.name;
+    EXPECT_NEAR(c.section.radius, was.radius, 1e-12) << c.name;
+    EXPECT_NEAR(c.section.width, was.width, 1e-12) << c.name;  // a duct's width stays horizontal
+    EXPECT_NEAR(c.section.height, was.height, 1e-12) << c.name;
   }
   // Fittings keep their body and move with their placement: their ports moved by the correction.
   for (size_t i = 0; i < updates.size(); ++i) {
