@@ -24,13 +24,6 @@ AlignedBox3d Grown(const AlignedBox3d& b, double by) {
   return AlignedBox3d(b.min() - Vector3d::Constant(by), b.max() + Vector3d::Constant(by));
 }
 
-bim::DesignPort Port(const Vector3d& at, const Vector3d& outward) {
-  bim::DesignPort p;
-  p.position = at;
-  p.direction = outward;
-  return p;
-}
-
 class Deviator {
  public:
   Deviator(const MepLayout& layout, const MepCeilingOptions& o, Rng& rng) : l_(layout), o_(o), rng_(rng) {}
@@ -171,7 +164,7 @@ class Deviator {
       e.start = e.end = corner;
       e.bend_radius = radius;
       e.bend_angle = std::numbers::pi / 2;
-      e.ports = {Port(corner - radius * in, -in), Port(corner + radius * out, out)};
+      e.ports = {MakePort(corner - radius * in, -in), MakePort(corner + radius * out, out)};
       e.name = l_.runs[static_cast<size_t>(j.run)].name + " reroute elbow";
       out_.components.push_back({e, MepTruthStatus::kExtra, -1, j.run, nominal});
     };
@@ -181,7 +174,7 @@ class Deviator {
     riser.section = c.section;
     riser.start = b - radius * z;
     riser.end = b - (drop - radius) * z;
-    riser.ports = {Port(riser.start, z), Port(riser.end, -z)};
+    riser.ports = {MakePort(riser.start, z), MakePort(riser.end, -z)};
     riser.name = l_.runs[static_cast<size_t>(j.run)].name + " reroute drop";
     out_.components.push_back({riser, MepTruthStatus::kExtra, -1, j.run, nominal});
     elbow(b - drop * z, -z, d);
@@ -290,7 +283,7 @@ class Deviator {
       c.section = size.section;
       c.start = start;
       c.end = start + length * d;
-      c.ports = {Port(c.start, -d), Port(c.end, d)};
+      c.ports = {MakePort(c.start, -d), MakePort(c.end, d)};
       c.name = "extra pipe";
       auto solids = bim::SolidsOf(c);
       if (!solids) return false;

@@ -11,6 +11,13 @@ constexpr double kStrut = 0.041;   // 41 mm strut channel, as a square section
 constexpr double kStrutOverhang = 0.06;
 }  // namespace
 
+bim::DesignPort MakePort(const Vector3d& at, const Vector3d& outward) {
+  bim::DesignPort p;
+  p.position = at;
+  p.direction = outward;
+  return p;
+}
+
 void TranslateComponent(bim::DesignComponent& c, const Vector3d& by) {
   c.start += by;
   c.end += by;

@@ -46,6 +46,9 @@ struct MepLayout {
   std::vector<Eigen::AlignedBox3d> obstacles;      // structure boxes (walls, columns, core, beams)
 };
 
+// A port at `at` with the outward unit direction `outward`.
+bim::DesignPort MakePort(const Eigen::Vector3d& at, const Eigen::Vector3d& outward);
+
 // Moves a component (start, end, ports) by `by`.
 void TranslateComponent(bim::DesignComponent& c, const Eigen::Vector3d& by);
 

@@ -16,13 +16,6 @@ using Eigen::Vector3d;
 constexpr double kDuctElbowLeg = 0.1;  // mitred duct elbow: port this far beyond the corner box
 constexpr double kDuctTeeCollar = 0.1; // duct tee: run and branch this far beyond the other's section
 
-bim::DesignPort Port(const Vector3d& at, const Vector3d& outward) {
-  bim::DesignPort p;
-  p.position = at;
-  p.direction = outward;
-  return p;
-}
-
 AlignedBox3d Inflated(const AlignedBox3d& b, double by) {
   return AlignedBox3d(b.min() - Vector3d::Constant(by), b.max() + Vector3d::Constant(by));
 }
@@ -104,7 +97,7 @@ int MepRunRouter::Straight(double length) {
   c.section = size_.section;
   c.start = position_;
   c.end = position_ + length * direction_;
-  c.ports = {Port(c.start, -direction_), Port(c.end, direction_)};
+  c.ports = {MakePort(c.start, -direction_), MakePort(c.end, direction_)};
   const int index = Commit(std::move(c));
   if (index >= 0) position_ += length * direction_;
   return index;
@@ -148,7 +141,7 @@ int MepRunRouter::Bend(const Vector3d& toward) {
   c.bend_radius = size_.duct() ? 0.0 : size_.elbow_radius;
   c.bend_angle = std::numbers::pi / 2;
   const Vector3d out = corner + leg_out * turn;
-  c.ports = {Port(position_, -direction_), Port(out, turn)};
+  c.ports = {MakePort(position_, -direction_), MakePort(out, turn)};
   const int index = Commit(std::move(c));
   if (index >= 0) {
     position_ = out;
@@ -166,7 +159,7 @@ int MepRunRouter::Reduce(const MepSize& to) {
   c.section2 = to.section;
   const Vector3d end = position_ + length * direction_;
   c.start = c.end = 0.5 * (position_ + end);
-  c.ports = {Port(position_, -direction_), Port(end, direction_)};
+  c.ports = {MakePort(position_, -direction_), MakePort(end, direction_)};
   const int index = Commit(std::move(c));
   if (index >= 0) {
     position_ = end;
@@ -191,8 +184,8 @@ std::optional<MepRunRouter> MepRunRouter::Tee(const Vector3d& branch, const MepS
   c.section = size_.section;
   c.section2 = branch_size.section;
   c.start = c.end = centre;
-  c.ports = {Port(position_, -direction_), Port(centre + half_run * direction_, direction_),
-             Port(centre + branch_length * out, out)};
+  c.ports = {MakePort(position_, -direction_), MakePort(centre + half_run * direction_, direction_),
+             MakePort(centre + branch_length * out, out)};
   const int index = Commit(std::move(c));
   if (index < 0) return std::nullopt;
   position_ = centre + half_run * direction_;
