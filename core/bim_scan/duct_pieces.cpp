@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/bim_scan/duct_bottoms.h"
 #include "core/segmentation/plane_fit.h"
 
 namespace asbuilt::bim_scan {
@@ -120,7 +121,8 @@ double TopHeight(const PointCloud& cloud, const Face& side, double bottom_z, dou
 }
 
 // The contiguous occupied extent of the offsets on the side given by sign,
-// starting at the face.
+// starting at the face: the histogram walk finds where the bottom ends to a
+// bin, the points before that gap say where to the noise (99.5 %).
 double ContiguousWidth(const std::vector<double>& offsets, int sign, double bin, double max_side) {
   const int bins = static_cast<int>(std::ceil(max_side / bin)) + 1;
   std::vector<int> hist(static_cast<size_t>(bins), 0);
@@ -139,7 +141,14 @@ double ContiguousWidth(const std::vector<double>& offsets, int sign, double bin,
       break;
     }
   }
-  return last < 0 ? 0.0 : (last + 1) * bin;
+  if (last < 0) return 0.0;
+  const double end = (last + 1) * bin;
+  std::vector<double> inside;
+  for (const double c : offsets) {
+    const double a = c * sign;
+    if (a >= 0.0 && a < end) inside.push_back(a);
+  }
+  return Quantile(inside, 0.995);
 }
 
 // The duct's side of the face (most bottom points) and its width: the
@@ -272,6 +281,8 @@ std::vector<StraightPiece> DetectDuctPieces(const PointCloud& instance, const Cl
     if (f.horizontal) continue;
     if (auto p = PieceFromSide(instance, scale, f, faces, search)) raw.push_back(*p);
   }
+  // Ducts whose sides the stations hardly see: from their bottom alone.
+  for (StraightPiece& p : DuctsFromBottoms(instance, scale, regions, raw, search)) raw.push_back(std::move(p));
   std::vector<StraightPiece> merged;
   for (const StraightPiece& p : raw) {
     bool absorbed = false;
