@@ -495,11 +495,16 @@ void ConnectivityNotes(const std::vector<ReaderComponent>& rcs, int port_connect
   } else {
     notes.push_back(Format("%.0f connections from IfcRelConnectsPorts; %.0f of the ports are unconnected",
                            port_connections, static_cast<double>(ports - connected)));
-    if (adj.added > 0)
-      notes.push_back(Format("partial port connections: %.0f more inferred from free ends within %.1f mm (largest gap %.2f mm)",
-                             adj.added, adj.max_tolerance_m * 1000, adj.max_gap_m * 1000));
+    if (adj.added > 0) {
+      std::string why = without_ports > 0 ? Format("%.0f components without ports", static_cast<double>(without_ports))
+                                          : std::string("free ports");
+      if (without_ports > 0 && connected < ports) why += " and free ports";
+      notes.push_back("partial port connections: " +
+                      Format("%.0f more inferred from the ends of ", adj.added) + why +
+                      Format(" within %.1f mm (largest gap %.2f mm)", adj.max_tolerance_m * 1000, adj.max_gap_m * 1000));
+    }
   }
-  if (without_ports > 0 && ports > 0)
+  if (without_ports > 0 && adj.added == 0)
     notes.push_back(Format("%.0f components have no ports", static_cast<double>(without_ports)));
   if (skipped > 0) notes.push_back(Format("%.0f IfcRelConnectsPorts lead to elements that are not pipes or ducts", skipped));
 }

@@ -312,7 +312,7 @@ TEST(IfcDesignReader, CompletesPartialPortConnectionsFromFreePortsAndSaysSo) {
   EXPECT_EQ(m->connections[0].source, ConnectionSource::kPorts);
   EXPECT_EQ(m->connections[1].source, ConnectionSource::kGeometry);
   bool said = false;
-  for (const std::string& n : m->notes) said = said || n.find("partial port connections: 1 more inferred") != std::string::npos;
+  for (const std::string& n : m->notes) said = said || n.find("partial port connections: 1 more inferred from the ends of free ports") != std::string::npos;
   EXPECT_TRUE(said);
 }
 
@@ -489,7 +489,7 @@ TEST(IfcDesignReaderRealData, TricadHeatExchangerVariantsFallBackToAdjacency) {
   for (const TricadCase& t : {TricadCase{"B01_2_HeatExchanger_Pipes.ifc", 4, 0, "4 connections from IfcRelConnectsPorts"},
                               TricadCase{"B01_3_HeatExchanger_noPorts.ifc", 0, 4, "no IfcDistributionPort: 4 connections inferred"},
                               TricadCase{"B01_4_HeatExchanger_noConnection.ifc", 0, 4, "but no IfcRelConnectsPorts"},
-                              TricadCase{"B01_5_HeatExchanger_mixConnection.ifc", 2, 2, "partial port connections: 2 more"}}) {
+                              TricadCase{"B01_5_HeatExchanger_mixConnection.ifc", 2, 2, "partial port connections: 2 more inferred from the ends of free ports"}}) {
     Result<DesignModel> m = ReadIfcDesignFile((dir / t.file).string());
     ASSERT_TRUE(m.ok()) << m.error().message;
     EXPECT_EQ(m->schema, "IFC4");
