@@ -296,12 +296,15 @@ void CompleteFittings(std::vector<ReaderComponent>& rcs, const std::vector<Desig
     DesignComponent& c = rc.c;
     if (IsSegmentKind(c.kind)) continue;
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
-    std::vector<DesignSection> sizes;
+    // Sizes from the neighbouring segments (their bodies say them); from
+    // neighbouring fittings only when no segment is attached.
+    std::vector<DesignSection> sizes, fitting_sizes;
     for (int j : nb[i]) {
       const DesignComponent& n = rcs[static_cast<size_t>(j)].c;
-      if (n.section.shape != SectionShape::kUnknown) sizes.push_back(n.section);
+      if (n.section.shape != SectionShape::kUnknown) (IsSegmentKind(n.kind) ? sizes : fitting_sizes).push_back(n.section);
       if (IsSegmentKind(n.kind) && (n.end - n.start).norm() > 1e-6) axes.emplace_back(n.start, (n.end - n.start).normalized());
     }
+    if (sizes.empty()) sizes = fitting_sizes;
     double residual = 0;
     const std::optional<Eigen::Vector3d> meet =
         rc.centre_from_revolution || rc.centre_from_body ? std::nullopt : NearestToLines(axes, residual);
@@ -312,17 +315,20 @@ void CompleteFittings(std::vector<ReaderComponent>& rcs, const std::vector<Desig
       c.section = sizes.front();
       if (SectionRadius(sizes.back()) < (1 - kSizeRatio) * SectionRadius(sizes.front())) c.section2 = sizes.back();
     }
-    if (rc.declared_fitting || rc.centre_from_revolution) continue;
-    const size_t ends = c.ports.size() >= 2 ? c.ports.size() : nb[i].size();
-    if (ends == 3) {
-      c.fitting = FittingKind::kTee;
-    } else if (ends == 2) {
-      const bool bent = axes.size() == 2 && std::abs(axes[0].second.dot(axes[1].second)) < std::cos(kStraightAngle);
-      const bool reduces = c.section2.shape != SectionShape::kUnknown;
-      c.fitting = bent ? FittingKind::kElbow : reduces ? FittingKind::kReducer : FittingKind::kOther;
-    } else {
-      c.fitting = FittingKind::kOther;
+    if (!rc.declared_fitting && !rc.centre_from_revolution) {
+      const size_t ends = c.ports.size() >= 2 ? c.ports.size() : nb[i].size();
+      if (ends == 3) {
+        c.fitting = FittingKind::kTee;
+      } else if (ends == 2) {
+        const bool bent = axes.size() == 2 && std::abs(axes[0].second.dot(axes[1].second)) < std::cos(kStraightAngle);
+        const bool reduces = c.section2.shape != SectionShape::kUnknown;
+        c.fitting = bent ? FittingKind::kElbow : reduces ? FittingKind::kReducer : FittingKind::kOther;
+      } else {
+        c.fitting = FittingKind::kOther;
+      }
     }
+    // DesignComponent::section2 is a reducer's small end or a tee's branch only.
+    if (c.fitting != FittingKind::kTee && c.fitting != FittingKind::kReducer) c.section2 = DesignSection{};
   }
 }
 
