@@ -254,8 +254,21 @@ class Deviator {
   }
 
   // Design hangers follow their segment as built; a hanger whose point is no
-  // longer on the (shortened) segment was not installed.
+  // longer on the (shortened) segment, or whose rod a shifted run now
+  // crosses, was not installed.
   void InstallHangers() {
+    std::vector<AlignedBox3d> installed;
+    for (const auto& c : out_.components) {
+      auto solids = bim::SolidsOf(c.geometry);
+      installed.push_back(solids && c.status != MepTruthStatus::kMissing ? bim::BoundsOf(*solids) : AlignedBox3d());
+    }
+    const auto crosses_other_run = [&](const bim::StructuralElement& box, int run) {
+      const AlignedBox3d b = Grown(BoxOf(box), 0.01);
+      for (size_t i = 0; i < installed.size(); ++i) {
+        if (out_.components[i].run != run && installed[i].intersects(b)) return true;
+      }
+      return false;
+    };
     for (const MepHanger& h : l_.hangers) {
       const auto& design = l_.design.components[static_cast<size_t>(h.component)];
       const auto& built = out_.components[static_cast<size_t>(h.component)].geometry;
@@ -264,7 +277,10 @@ class Deviator {
       const Vector3d point = design.start + h.along * d + (moved - moved.dot(d) * d);
       const double along = (point - built.start).dot(d);
       if (along < 0.1 || along > (built.end - built.start).norm() - 0.1) continue;
-      for (auto& box : HangerBoxes(l_, built, along)) out_.hangers.push_back(box);
+      const auto boxes = HangerBoxes(l_, built, along);
+      const int run = out_.components[static_cast<size_t>(h.component)].run;
+      if (std::any_of(boxes.begin(), boxes.end(), [&](const auto& b) { return crosses_other_run(b, run); })) continue;
+      out_.hangers.insert(out_.hangers.end(), boxes.begin(), boxes.end());
     }
   }
 
@@ -289,6 +305,10 @@ class Deviator {
       if (!solids) return false;
       const AlignedBox3d box = bim::BoundsOf(*solids);
       if (!ClearOfStructure(box, 0.15) || !ClearOfOtherRuns(box, -1, 0.3)) continue;
+      const bool clear_of_hangers = std::none_of(out_.hangers.begin(), out_.hangers.end(), [&](const auto& h) {
+        return BoxOf(h).intersects(Grown(box, 0.05));
+      });
+      if (!clear_of_hangers) continue;
       std::vector<bim::StructuralElement> rods;
       for (double along : {0.3 * length, 0.75 * length}) {
         for (auto& b : HangerBoxes(l_, c, along)) rods.push_back(b);

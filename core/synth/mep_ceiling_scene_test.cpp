@@ -269,9 +269,10 @@ TEST(MepCeilingScene, ScanPointsLieOnTheirAsBuiltSurfaces) {
     if (mine.size() < 20) continue;
     ++seen;
     size_t within = 0;
-    double worst = 0.0, design_mean = 0.0;
+    double worst = 0.0, design_mean = 0.0, built_mean = 0.0;
     for (const Vector3d& p : mine) {
       const double d = bim::DistanceToSolids(*solids, p);
+      built_mean += d / mine.size();
       within += d < 3 * sigma + 5e-4 ? 1 : 0;
       worst = std::max(worst, d);
     }
@@ -291,7 +292,8 @@ TEST(MepCeilingScene, ScanPointsLieOnTheirAsBuiltSurfaces) {
       auto design_solids = bim::SolidsOf(designed);
       ASSERT_TRUE(design_solids.ok());
       for (const Vector3d& p : mine) design_mean += bim::DistanceToSolids(*design_solids, p) / mine.size();
-      EXPECT_GT(design_mean, 0.3 * (back - back.dot(axis) * axis).norm()) << t.as_built.name;
+      EXPECT_GT(design_mean, std::max(3.0 * built_mean, 0.1 * (back - back.dot(axis) * axis).norm()))
+          << t.as_built.name;
       ++moved_checked;
     }
   }

@@ -13,7 +13,7 @@ MepLayout PlanMepLayout(const MepCeilingOptions& options, uint64_t seed) {
   layout.beam_depth = 0.4;
   layout.zone_top = layout.storey_height - layout.beam_depth - 0.05;
   layout.zone_bottom = layout.zone_top - 0.95;
-  layout.run_clearance = 2.0 * options.max_shift_m + 0.05;
+  layout.run_clearance = options.max_shift_m + 0.05;
   layout.structure_clearance = options.max_shift_m + 0.05;
   layout.design.schema = "IFC4";
   Rng structure_rng(DeriveSeed(seed, 0x6d6570ULL, 1));

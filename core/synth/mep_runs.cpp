@@ -13,10 +13,10 @@ namespace {
 using Eigen::AlignedBox3d;
 using Eigen::Vector3d;
 
-constexpr int kMaxRuns = 40;
+constexpr int kMaxRuns = 90;
 constexpr int kLaneAttempts = 40;
 constexpr double kMinMain = 5.0;        // shorter mains are not worth a run (small floors: half their extent)
-constexpr double kTailRoom = 3.0;       // last tee this far before the main's end
+constexpr double kTailRoom = 2.5;       // last tee this far before the main's end
 constexpr double kWallGap = 0.6;        // first piece this far from the wall
 
 std::string RunName(bool duct, int number) {
@@ -99,7 +99,7 @@ class RunPlanner {
       TryTeeWithBranch(run, main, rng_.Uniform() < 0.5 ? side : Vector3d(-side));
       ++tees;
       if (!main.size().duct() && !reduced && tees >= 1 && rng_.Uniform() < 0.6) reduced = TryReduce(main);
-      next_tee = std::max(next_tee + rng_.Uniform(3.0, 5.0), travelled() + 1.5);
+      next_tee = std::max(next_tee + rng_.Uniform(2.5, 4.5), travelled() + 1.5);
     }
     // The tail: an elbow and a last straight when they fit, else straight on.
     const Vector3d turn = rng_.Uniform() < 0.5 ? side : Vector3d(-side);
