@@ -249,8 +249,8 @@ TEST(IfcDesignReader, ReadsMappedRevolvedBendsAndScaledExtrusionsInIfc2x3) {
 std::string Ifc4Ports(bool connect_both) {
   IfcTestFile f("IFC4", "IFCSIUNIT(*,.LENGTHUNIT.,$,.METRE.)", "((0.,0.,0.))", "((0.,0.,0.))");
   using R = IfcTestFile;
-  const auto pipe = [&](const char* name, const char* at, const char* z, double length) {
-    const int prof = f.Add("IFCCIRCLEPROFILEDEF(.AREA.,$,$,0.05)");
+  const auto pipe = [&](const char* name, const char* at, const char* z, double length, const char* radius) {
+    const int prof = f.Add(std::string("IFCCIRCLEPROFILEDEF(.AREA.,$,$,") + radius + ")");
     const int solid = f.Add("IFCEXTRUDEDAREASOLID(" + R::R(prof) + ",$," + R::R(f.Add("IFCDIRECTION((0.,0.,1.))")) + "," +
                             std::to_string(length) + ")");
     const int placement = f.Placement(at, z, z[2] == '0' && z[4] == '0' ? "(1.,0.,0.)" : "(0.,0.,1.)");
@@ -260,8 +260,8 @@ std::string Ifc4Ports(bool connect_both) {
     return std::pair{e, placement};
   };
   // Pipe A along +X from (0,0,3) to (2,0,3); pipe B along +Y from (2.2,0.2,3) to (2.2,3.2,3).
-  const auto [a, a_place] = pipe("A", "((0.,0.,3.))", "(1.,0.,0.)", 2.0);
-  const auto [b, b_place] = pipe("B", "((2.2,0.2,3.))", "(0.,1.,0.)", 3.0);
+  const auto [a, a_place] = pipe("A", "((0.,0.,3.))", "(1.,0.,0.)", 2.0, "0.05");
+  const auto [b, b_place] = pipe("B", "((2.2,0.2,3.))", "(0.,1.,0.)", 3.0, "0.04");  // a reducing elbow
   const int fitting_place = f.Placement("((2.2,0.,3.))");
   const int fitting = f.Add("IFCPIPEFITTING(" + f.Guid() + "," + R::R(f.owner) + ",'elbow',$,$," + R::R(fitting_place) +
                             ",$,$,.NOTDEFINED.)");
@@ -296,7 +296,8 @@ TEST(IfcDesignReader, ConnectsByPortsAndInfersTheFittingKindFromThem) {
   ASSERT_NE(elbow, nullptr);
   EXPECT_EQ(elbow->fitting, FittingKind::kElbow);  // NOTDEFINED, two ports at 90 degrees
   ExpectNear(elbow->start, {2.2, 0.0, 3.0}, kExact, "elbow centre = where the axes meet");
-  EXPECT_NEAR(elbow->section.radius, 0.05, 1e-15);  // from its neighbours
+  EXPECT_NEAR(elbow->section.radius, 0.05, 1e-15);  // from its neighbours, the larger
+  EXPECT_EQ(elbow->section2.shape, SectionShape::kUnknown);  // only tees and reducers have one
   ASSERT_EQ(elbow->ports.size(), 2u);
   ExpectNear(elbow->ports[0].position, {2.0, 0.0, 3.0}, kExact, "fitting port");
   ExpectNear(elbow->ports[0].direction, {-1.0, 0.0, 0.0}, 1e-12, "port direction");
