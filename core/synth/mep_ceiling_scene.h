@@ -62,7 +62,7 @@ struct MepTruthComponent {
   bim::FittingKind fitting = bim::FittingKind::kNone;
   MepTruthStatus status = MepTruthStatus::kAsDesigned;
   bim::DesignSection section;
-  Eigen::Vector3d design_start = Eigen::Vector3d::Zero();   // design frame, global
+  Eigen::Vector3d design_start = Eigen::Vector3d::Zero();   // design frame, global; NaN for kExtra
   Eigen::Vector3d design_end = Eigen::Vector3d::Zero();
   Eigen::Vector3d as_built_start = Eigen::Vector3d::Zero(); // design frame, global
   Eigen::Vector3d as_built_end = Eigen::Vector3d::Zero();
