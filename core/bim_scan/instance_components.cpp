@@ -6,6 +6,7 @@
 #include "core/bim_scan/duct_pieces.h"
 #include "core/bim_scan/pipe_pieces.h"
 #include "core/bim_scan/point_labels.h"
+#include "core/bim_scan/sparse_pipes.h"
 #include "core/geometry/kdtree.h"
 #include "core/segmentation/plane_fit.h"
 #include "core/segmentation/surface_preparation.h"
@@ -94,6 +95,12 @@ Result<InstancePieces> ExtractInstancePieces(const PointCloud& scan, std::span<c
   auto pipes = DetectPipePieces(cloud, tree, scale, region, search, progress.Sub(0.35, 1.0));
   if (!pipes.ok()) return pipes.error();
   out.pieces.insert(out.pieces.end(), pipes->begin(), pipes->end());
+  // What the cylinder detection left: small pipes seen by few points.
+  std::erase_if(region, [&](uint32_t i) {
+    const Eigen::Vector3d p = cloud.positions()[i].cast<double>();
+    return std::any_of(pipes->begin(), pipes->end(), [&](const StraightPiece& q) { return OnPieceSurface(q, p, tol); });
+  });
+  for (StraightPiece& p : SparsePipePieces(cloud, region, scale, search)) out.pieces.push_back(std::move(p));
   for (StraightPiece& p : out.pieces) p.instance = instance;
   return out;
 }

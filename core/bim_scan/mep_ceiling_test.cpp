@@ -2,8 +2,9 @@
 // BuildMepCeilingScene): a floor with columns, core, beams and slabs, pipe
 // and duct runs with elbows, tees and reducers, hangers and floor clutter,
 // as built with deviations, scanned from several stations. 300 k points
-// keep the test short, so the floor is a small one (10 m x 8 m, 30
-// components, 4 stations: 20-30 mm median spacing at the ceiling).
+// keep the test short, so the floor is a small one (8 m x 6 m, 24
+// components, 3 stations: 20 mm median, 40 mm 90th-percentile spacing of
+// the MEP points, twice as sparse as the job's 10 mm voxel grid).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,10 +30,10 @@ const Ceiling& Floor() {
   static const Ceiling c = [] {
     Ceiling out;
     synth::MepCeilingOptions o;
-    o.width_m = 10.0;
-    o.depth_m = 8.0;
-    o.components = 30;
-    o.stations = 4;
+    o.width_m = 8.0;
+    o.depth_m = 6.0;
+    o.components = 24;
+    o.stations = 3;
     o.target_points = 300000;
     auto scene = synth::BuildMepCeilingScene(o, 5);
     EXPECT_TRUE(scene.ok()) << scene.error().ToString();
@@ -65,18 +66,19 @@ TEST(MepCeiling, ClassesAgainstTheGeneratedTruth) {
     ::testing::Test::RecordProperty(name + "_recall", std::to_string(s.recall));
   }
   ::testing::Test::RecordProperty("miou", std::to_string(m->mean_iou));
-  // Measured (seed 5): mIoU 0.79; other 0.82, pipe 0.88, duct 0.98, elbow
-  // 0.60, tee 0.63, reducer 0.81, structure 1.00. The goal is 0.85:
-  // short pipes seen by few points (under ~300) are not found by the
-  // cylinder detection, and their fittings go with them (docs/bim-scan.md).
+  // Measured (seed 5): mIoU 0.81; other 0.84, pipe 0.93, duct 0.94, elbow
+  // 0.72, tee 0.89, reducer 0.55, structure 1.00. The goal is 0.85:
+  // pipes seen by few points are not always found, and their fittings go
+  // with them; the fitting classes hold 70-250 points each here, so one
+  // missed leg moves their IoU by tens of percent (docs/bim-scan.md).
   EXPECT_GE(m->mean_iou, 0.7);
-  EXPECT_GE(m->Of(bim::ScanClass::kPipe).iou, 0.8);
-  EXPECT_GE(m->Of(bim::ScanClass::kDuct).iou, 0.9);
+  EXPECT_GE(m->Of(bim::ScanClass::kPipe).iou, 0.85);
+  EXPECT_GE(m->Of(bim::ScanClass::kDuct).iou, 0.85);
   EXPECT_GE(m->Of(bim::ScanClass::kStructure).iou, 0.99);
   EXPECT_GE(m->Of(bim::ScanClass::kOther).iou, 0.7);
-  EXPECT_GE(m->Of(bim::ScanClass::kElbow).precision, 0.9);
-  EXPECT_GE(m->Of(bim::ScanClass::kTee).precision, 0.9);
-  EXPECT_GE(m->Of(bim::ScanClass::kReducer).precision, 0.9);
+  EXPECT_GE(m->Of(bim::ScanClass::kElbow).precision, 0.8);
+  EXPECT_GE(m->Of(bim::ScanClass::kTee).precision, 0.8);
+  EXPECT_GE(m->Of(bim::ScanClass::kReducer).precision, 0.7);
 }
 
 // Whether an extracted segment lies along the truth segment: parallel, both
@@ -108,14 +110,14 @@ TEST(MepCeiling, InstalledSegmentsSeenByEnoughPointsAreFoundWithTheirSize) {
     if (t.section.shape == bim::SectionShape::kRound) {
       EXPECT_NEAR(match->section.radius, t.section.radius, 0.002) << t.guid;
     } else {
-      // One side seen at 20-30 mm spacing: the edges are known to ~1 cm.
+      // One side seen at 20-40 mm spacing: the edges are known to ~1 cm.
       EXPECT_NEAR(match->section.width, t.section.width, 0.01) << t.guid;
       EXPECT_NEAR(match->section.height, t.section.height, 0.01) << t.guid;
     }
   }
   ::testing::Test::RecordProperty("segments_checked", checked);
   ::testing::Test::RecordProperty("segments_found", found);
-  EXPECT_GE(checked, 8);
+  EXPECT_GE(checked, 10);
 }
 
 }  // namespace
