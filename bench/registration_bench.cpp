@@ -1,7 +1,7 @@
 // Scan-to-design registration (issue 7, step 2) beside Open3D's FPFH + Fast
 // Global Registration + point-to-plane ICP, on the same data in one run.
 //
-//   asbuilt-bench-registration [--points 2000000] [--seed 2026] [--threads 0]
+//   asbuilt-bench-registration [--points 2000000] [--seed 2026] [--threads 0] [--feature-voxel 0] [--fgr-only]
 //
 // Data: the generated MEP ceiling (core/synth/mep_ceiling_scene.h), its
 // design (structure boxes + MEP) and its multi-station scan in the scanner
@@ -228,8 +228,10 @@ int main(int argc, char** argv) {
   uint64_t seed = 2026;
   int threads = 0;
   double feature_voxel = 0.0;
+  bool fgr_only = false;
   app.add_option("--points", points, "scan points of the generated MEP ceiling");
   app.add_option("--feature-voxel", feature_voxel, "feature voxel (m) of both; 0 = the one AsBuilt derives");
+  app.add_flag("--fgr-only", fgr_only, "AsBuilt's FGR mode only");
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--threads", threads, "AsBuilt threads (0 = all cores; Open3D uses OpenMP's default)");
   CLI11_PARSE(app, argc, argv);
@@ -245,6 +247,7 @@ int main(int argc, char** argv) {
              "total s", "c. deg", "c. mm", "angle deg", "worst mm", "rmse mm", "fitness");
   const double voxel = RunAsBuilt(d, asbuilt::registration::RegistrationMode::kFgrIcp, threads, feature_voxel,
                                   "AsBuilt FGR + staged ICP");
+  if (fgr_only) return 0;
   RunAsBuilt(d, asbuilt::registration::RegistrationMode::kRansacIcp, threads, feature_voxel,
              "AsBuilt RANSAC + staged ICP");
   RunOpen3d(d, voxel);

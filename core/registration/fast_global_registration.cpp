@@ -47,7 +47,7 @@ Result<FgrResult> OptimizeFgr(std::span<const Eigen::Vector3d> source_points,
   const Eigen::Vector3d target_mean = Mean(target_points);
   const double extent = std::max(MaxDistance(source_points, source_mean), MaxDistance(target_points, target_mean));
   const double mu_min = options.max_correspondence_distance * options.max_correspondence_distance;
-  double mu = std::max(extent * extent, mu_min);
+  double mu = std::max(0.0625 * extent * extent, mu_min);
   const int decreases = std::max(1, options.iterations / 4 - 2);
   const double factor = std::max(options.division_factor, std::pow(mu / mu_min, 1.0 / decreases));
 
@@ -58,8 +58,14 @@ Result<FgrResult> OptimizeFgr(std::span<const Eigen::Vector3d> source_points,
   }
   Eigen::Isometry3d centred = Eigen::Isometry3d::Identity();
   FgrResult result;
+  const auto pose_of = [&](const Eigen::Isometry3d& c) {
+    return Eigen::Isometry3d(Eigen::Translation3d(target_mean) * c * Eigen::Translation3d(-source_mean));
+  };
   for (int it = 0; it < options.iterations; ++it) {
-    if (it > 0 && it % 4 == 0) mu = std::max(mu_min, mu / factor);
+    if (it > 0 && it % 4 == 0) {
+      result.level_poses.push_back(pose_of(centred));
+      mu = std::max(mu_min, mu / factor);
+    }
     Eigen::Matrix<double, 6, 6> jtj = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> jtr = Eigen::Matrix<double, 6, 1>::Zero();
     for (size_t c = 0; c < p.size(); ++c) {
@@ -86,7 +92,8 @@ Result<FgrResult> OptimizeFgr(std::span<const Eigen::Vector3d> source_points,
   for (size_t c = 0; c < p.size(); ++c) {
     if ((centred * p[c] - q[c]).squaredNorm() < mu_min) ++result.inliers;
   }
-  result.source_to_target = Eigen::Translation3d(target_mean) * centred * Eigen::Translation3d(-source_mean);
+  result.source_to_target = pose_of(centred);
+  result.level_poses.push_back(result.source_to_target);
   return result;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <span>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/common/progress.h"
@@ -29,6 +30,11 @@ struct FgrResult {
   Eigen::Isometry3d source_to_target = Eigen::Isometry3d::Identity();
   int iterations = 0;
   size_t inliers = 0;  // correspondences within delta at the end
+  // The pose at the end of each mu level, widest first (the last is
+  // source_to_target): with few true matches among many repeated structure
+  // features, a wider level can sit in the right basin where the narrowest
+  // has locked onto a wrong one; the caller may test them.
+  std::vector<Eigen::Isometry3d> level_poses;
 };
 
 // source_points / target_points: the whole clouds (their means and extent

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <span>
 
 #include "core/geometry/voxel_downsample.h"
 #include "core/registration/design_sampling.h"
@@ -159,7 +160,53 @@ struct CoarseOutcome {
   Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
   std::string method;
   int iterations = 0;
+  std::vector<Eigen::Isometry3d> alternatives;  // further poses worth an ICP trial (FGR's wider mu levels)
 };
+
+// FGR's last pose and three of its wider mu levels (evenly spread).
+std::vector<Eigen::Isometry3d> FgrAlternatives(const std::vector<Eigen::Isometry3d>& levels) {
+  std::vector<Eigen::Isometry3d> out;
+  const size_t n = levels.size();
+  for (const size_t k : {n * 3 / 4, n / 2, n / 4}) {
+    if (n >= 4 && k + 1 < n) out.push_back(levels[k]);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> StridedSubset(std::span<const Eigen::Vector3d> points, size_t count) {
+  std::vector<Eigen::Vector3d> out;
+  const size_t keep = std::min(points.size(), count);
+  out.reserve(keep);
+  for (size_t k = 0; k < keep; ++k) out.push_back(points[k * points.size() / keep]);
+  return out;
+}
+
+// Runs ICP on an even subset from the coarse pose and from each alternative
+// and keeps the start whose ICP ends with the most structure within the last
+// distance: on a column grid, a pose one bay off also converges, to fewer
+// inliers. Returns the index (0 = the coarse pose, k = alternative k - 1).
+Result<size_t> ChooseStart(const CoarseOutcome& coarse, std::span<const Eigen::Vector3d> source,
+                           const IcpTarget& target, IcpOptions icp, const Progress& progress) {
+  if (coarse.alternatives.empty()) return size_t{0};
+  const std::vector<Eigen::Vector3d> subset = StridedSubset(source, icp.early_stage_points);
+  icp.early_stage_points = 0;
+  size_t best = 0;
+  double best_fitness = -1.0;
+  for (size_t k = 0; k <= coarse.alternatives.size(); ++k) {
+    const Eigen::Isometry3d& start = k == 0 ? coarse.local : coarse.alternatives[k - 1];
+    const double share = 1.0 / static_cast<double>(coarse.alternatives.size() + 1);
+    auto trial = PointToPlaneIcp(subset, target, start, icp, progress.Sub(k * share, (k + 1) * share));
+    if (!trial.ok()) {
+      if (trial.error().code == ErrorCode::kCancelled) return trial.error();
+      continue;  // a degenerate start is no candidate
+    }
+    if (trial->quality.fitness > best_fitness + 0.01) {
+      best_fitness = trial->quality.fitness;
+      best = k;
+    }
+  }
+  return best;
+}
 
 Result<CoarseOutcome> RunFgr(const FeatureCloud& scan_fc, const FeatureCloud& design_fc, const ResolvedOptions& r,
                              double global_distance, RegistrationReport& report, const Progress& progress) {
@@ -189,7 +236,8 @@ Result<CoarseOutcome> RunFgr(const FeatureCloud& scan_fc, const FeatureCloud& de
   auto result = OptimizeFgr(scan_fc.points, design_fc.points, kept, fgr, progress.Sub(0.5, 1.0));
   if (!result.ok()) return result.error();
   report.global_inliers = result->inliers;
-  return CoarseOutcome{result->source_to_target, "fgr (fpfh)", result->iterations};
+  return CoarseOutcome{result->source_to_target, "fgr (fpfh)", result->iterations,
+                       FgrAlternatives(result->level_poses)};
 }
 
 Result<CoarseOutcome> RunRansac(const FeatureCloud& scan_fc, const FeatureCloud& design_fc,
@@ -205,7 +253,7 @@ Result<CoarseOutcome> RunRansac(const FeatureCloud& scan_fc, const FeatureCloud&
   }
   if (!result.ok()) return result.error();
   report.global_inliers = result->inliers;
-  return CoarseOutcome{result->source_to_target, "ransac prerejective (fpfh)", r.global_iterations};
+  return CoarseOutcome{result->source_to_target, "ransac prerejective (fpfh)", r.global_iterations, {}};
 }
 
 // FPFH on both sides, then FGR or RANSAC: the pose in local frames.
@@ -313,6 +361,20 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
     coarse.local = ToLocal(start_pose, scan_origin, design_origin);
     coarse.method = options.mode == RegistrationMode::kIcpOnly ? "initial pose" : "identity";
   }
+  IcpOptions icp;
+  icp.max_correspondence_distance = r.icp_max_distance;
+  icp.min_correspondence_distance = options.icp_min_correspondence_distance;
+  icp.max_iterations = r.icp_max_iterations;
+  icp.relative_rmse = r.icp_relative_rmse;
+  icp.threads = options.threads;
+  auto chosen = ChooseStart(coarse, *source, target, icp, progress.Sub(0.6, 0.75));
+  if (!chosen.ok()) return chosen.error();
+  if (*chosen > 0) {
+    coarse.local = coarse.alternatives[*chosen - 1];
+    report.notes.push_back(fmt::format("FGR: a wider graduated non-convexity level (alternative {} of {}) gave the "
+                                       "better ICP fit and was kept",
+                                       *chosen, coarse.alternatives.size()));
+  }
   const AlignmentQuality coarse_quality =
       EvaluateAlignment(*source, target, coarse.local, r.icp_max_distance, options.threads);
   report.coarse = StepFrom(coarse.method, coarse_quality, coarse.iterations, SecondsSince(coarse_start));
@@ -328,13 +390,7 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
                                                      options.threads), 0, 0.0);
   } else {
     const Clock::time_point icp_start = Clock::now();
-    IcpOptions icp;
-    icp.max_correspondence_distance = r.icp_max_distance;
-    icp.min_correspondence_distance = options.icp_min_correspondence_distance;
-    icp.max_iterations = r.icp_max_iterations;
-    icp.relative_rmse = r.icp_relative_rmse;
-    icp.threads = options.threads;
-    auto fine = PointToPlaneIcp(*source, target, local, icp, progress.Sub(0.6, 1.0));
+    auto fine = PointToPlaneIcp(*source, target, local, icp, progress.Sub(0.75, 1.0));
     if (!fine.ok()) return fine.error();
     local = fine->source_to_target;
     report.fine = StepFrom("point-to-plane icp", fine->quality, fine->iterations, SecondsSince(icp_start));
