@@ -11,6 +11,7 @@
 import { createWriteStream, mkdirSync, readFileSync, rmSync } from "node:fs";
 import { join } from "node:path";
 import { log, openBrowser, parseArgs, runCommand, startServer } from "./harness.mjs";
+import { rackBimReport } from "./bim_fixture.mjs";
 import { clickTargets, pickDistanceToAxis } from "./rack_geometry.mjs";
 
 const args = parseArgs(process.argv.slice(2), ["asbuiltd", "synth", "static", "work", "artifacts"]);
@@ -125,6 +126,20 @@ async function main() {
       const label = await page.textContent(".result-label:not(.refused)");
       check(label.length > 0, "a size label is drawn");
     }
+    // The labels of the two pipes (and the pick labels) never cover each other.
+    await page.waitForTimeout(300);
+    const boxes = await page.$$eval(".label-layer .label", (els) =>
+      els.filter((e) => e.style.display !== "none").map((e) => {
+        const r = e.getBoundingClientRect();
+        return { text: e.textContent, l: r.left, t: r.top, r: r.right, b: r.bottom };
+      }));
+    for (let i = 0; i < boxes.length; i++) {
+      for (let j = i + 1; j < boxes.length; j++) {
+        const [a, b] = [boxes[i], boxes[j]];
+        check(a.r <= b.l || b.r <= a.l || a.b <= b.t || b.b <= a.t, `labels "${a.text}" and "${b.text}" do not overlap`);
+      }
+    }
+    log(`${boxes.length} labels, none overlapping`);
     const tableSizes = await page.$$eval("[data-testid=result-row]", (rows) => rows.map((r) => r.getAttribute("data-size")));
     check(pipes.every((p) => tableSizes.includes(p.cylinder.nominal)), `results table lists ${tableSizes}`);
     await shot(page, "results");
@@ -173,8 +188,43 @@ async function main() {
     }
     await shot(page, `measure-${measureState}`);
 
+    // BIM deviations over the cloud, from a report.json in bim_update's
+    // schema built from the rack's truth (no bim_update job runs here).
+    const bim = rackBimReport(truth);
+    await page.keyboard.press("Escape");  // orbit tool: a click selects a component
+    await page.evaluate((text) => window.__asbuilt.showBimReport(text, "design"), JSON.stringify(bim));
+    await page.waitForTimeout(500);
+    const drawn = await page.evaluate(() => window.__asbuilt.results());
+    check(drawn.components === bim.components.length && drawn.solids === bim.components.length, `every component drawn: ${drawn.solids} solids of ${bim.components.length}`);
+    check(await page.isVisible("[data-testid=deviation-legend]"), "the deviation legend is shown");
+    await page.waitForTimeout(1000);
+    await shot(page, "bim-deviations");
+    const devs = await page.$$eval("[data-testid=bim-row]", (rows) => rows.map((r) => r.getAttribute("data-deviation")));
+    const measured = devs.filter((d) => d !== "").map(Number);
+    check(devs.length === bim.components.length, `the table lists every component (${devs.length})`);
+    check(measured.every((d, i) => i === 0 || measured[i - 1] >= d) && devs.slice(measured.length).every((d) => d === ""), `sorted by deviation, largest first, unmeasured last: ${devs.join(",")}`);
+    await page.click("[data-testid=sort-deviation]");
+    const up = (await page.$$eval("[data-testid=bim-row]", (rows) => rows.map((r) => r.getAttribute("data-deviation")))).filter((d) => d !== "").map(Number);
+    check(up.every((d, i) => i === 0 || up[i - 1] <= d), `sorted smallest first after a click: ${up.join(",")}`);
+    // Focus on the duct from the table, deselect, then click it in the viewer.
+    await page.click("[data-testid=bim-row][data-guid=rack-duct-beam]");
+    await page.waitForTimeout(800);
+    await page.click("[data-testid=bim-row][data-guid=rack-duct-beam]");
+    check((await page.evaluate(() => window.__asbuilt.results().selected)) === null, "a second click on the row deselects");
+    const onPage = await page.evaluate(() => window.__asbuilt.componentOnPage("rack-duct-beam"));
+    check(onPage, "the duct is on screen");
+    await page.mouse.click(onPage.x, onPage.y);
+    await page.waitForSelector("[data-testid=component-card]", { timeout: 5_000 });
+    const selected = await page.evaluate(() => window.__asbuilt.results().selected);
+    check(selected === "rack-duct-beam", `a click on the duct selects it: ${selected}`);
+    check((await page.textContent("[data-testid=component-guid]")) === "rack-duct-beam", "the card shows its guid");
+    check((await page.textContent("[data-testid=component-deviation]")) === "60.0 mm", "the card shows its deviation in mm");
+    await page.evaluate(() => window.__asbuilt.frameResults());  // every component, the duct still selected and labelled
+    await page.waitForTimeout(1500);
+    await shot(page, "bim-selected");
+
     check(pageErrors.length === 0, `no page errors: ${pageErrors.join("; ")}`);
-    log("PASS: upload, view, picks, fit, live progress, two cylinders with nominal sizes, STEP download, measure from two seeds");
+    log("PASS: upload, view, picks, fit, live progress, two cylinders with nominal sizes, labels apart, STEP download, measure from two seeds, BIM deviations drawn, sorted and selected");
   } finally {
     await browser.close();
     await server.stop();

@@ -8,7 +8,7 @@ import type { Dataset } from "../gen/asbuilt/v1/datasets";
 import { JobState, JobType, type Job } from "../gen/asbuilt/v1/jobs";
 import { PickGroups, toGlobal, type SeedTarget } from "../picks/pick_groups";
 import { classLegend, classSchemeOf, hexCss, type ColorMode } from "../viewer/colors";
-import { DEVIATION_BANDS, EXTRA_COLOR, MISSING_COLOR, deviationText, geometryLines, sortComponents, typeLabel, type BimComponent, type BimSortKey } from "../results/bim_report";
+import { DEVIATION_BANDS, EXTRA_COLOR, MISSING_COLOR, deviationText, geometryLines, parseBimReport, sortComponents, typeLabel, type BimComponent, type BimSortKey } from "../results/bim_report";
 import { Viewer } from "../viewer/viewer";
 import { DatasetsPanel } from "./datasets_panel";
 import { clear, h } from "./dom";
@@ -16,7 +16,7 @@ import * as fmt from "./format";
 import { inputDataset, JobsPanel } from "./jobs_panel";
 import { helpDialog, tokenDialog } from "./modal";
 import { PicksPanel } from "./picks_panel";
-import { ViewController, type ViewStatus } from "./view_controller";
+import { ViewController, type BimFrame, type ViewStatus } from "./view_controller";
 
 type Tool = "orbit" | "pipe" | SeedTarget;
 
@@ -68,7 +68,9 @@ export class App {
     this.datasets = new DatasetsPanel(this.client, () => new Uploader(this.client, browserResumeStore()), {
       open: (d) => void this.open(d),
       notify: (m, k) => this.notify(m, k),
-      uploaded: (d) => void this.client.viewIndex(d.id).catch(() => undefined), // builds the view while the user looks
+      // Nothing to ask for: asbuiltd builds an uploaded cloud's view in the
+      // background (StackOptions::prepare_views), so its first open is warm.
+      uploaded: () => undefined,
     });
     this.jobs = new JobsPanel(this.client, {
       notify: (m, k) => this.notify(m, k),
@@ -281,14 +283,26 @@ export class App {
   }
 
   private renderResults(): void {
+    const scrolled = this.resultsBox.querySelector(".bim-table-wrap")?.scrollTop ?? 0;
     clear(this.resultsBox);
     const r = this.view.results;
+    this.resultsBox.classList.toggle("bim", !!r?.bim);
     if (!r) {
       this.resultsBox.append(h("div", { class: "empty" }, "Fitted pipes appear here and on the points when a job finishes."));
       return;
     }
     if (r.bim) {
       this.renderBimResults(r.bim.report.components, r.bim.report.summary, r.bim.selected, r.jobId);
+      // Keep the table where it was, but bring the selected row into it
+      // (scrolling only the table: the counts and the card stay in view).
+      const wrap = this.resultsBox.querySelector<HTMLElement>(".bim-table-wrap");
+      const row = wrap?.querySelector<HTMLElement>("tr.selected");
+      if (wrap) {
+        wrap.scrollTop = scrolled;
+        if (row && (row.offsetTop < wrap.scrollTop || row.offsetTop + row.offsetHeight > wrap.scrollTop + wrap.clientHeight)) {
+          wrap.scrollTop = row.offsetTop - wrap.clientHeight / 2;
+        }
+      }
       return;
     }
     if (r.dimensions.length || r.edges) {
@@ -331,11 +345,13 @@ export class App {
       row.addEventListener("click", () => this.selectComponent(c.guid === selected ? null : c.guid, c.guid !== selected));
       table.append(row);
     }
-    this.resultsBox.append(table, h("div", { class: "id" }, `from ${jobId}`));
+    this.resultsBox.append(h("div", { class: "bim-table-wrap" }, table), h("div", { class: "id" }, `from ${jobId}`));
   }
 
   private componentCard(c: BimComponent): HTMLElement {
-    const lines = (title: string, text: string[]) => h("div", { class: "card-geom" }, h("div", { class: "card-label" }, title), ...text.map((t) => h("div", { class: "mono" }, t)));
+    // "DESIGN 1.400 m · 120 × 240 mm" then the axis (or centre), global.
+    const lines = (title: string, text: string[]) =>
+      h("div", { class: "card-geom" }, h("div", {}, h("span", { class: "card-label" }, title), " ", text[text.length - 1]), ...text.slice(0, -1).map((t) => h("div", { class: "mono" }, t)));
     const flags = [c.inferred ? "position inferred from neighbours" : "", c.sizeDiffers ? "size differs from design" : "", c.corrections ? `${c.corrections} correction(s) from design priors` : ""].filter(Boolean);
     return h("div", { class: "component-card", "data-testid": "component-card" },
       h("div", { class: "card-head" }, h("b", {}, c.name || typeLabel(c)), h("span", { class: `bim-status ${c.status}` }, c.status)),
@@ -433,9 +449,18 @@ export class App {
     (window as unknown as { __asbuilt: unknown }).__asbuilt = {
       status: () => this.view.status && { ...this.view.status, loadedPoints: this.view.loader?.loadedPoints ?? 0, loadedTiles: this.view.loader?.loaded.size ?? 0 },
       results: () => this.view.results && { ...this.view.results, bim: undefined, components: this.view.results.bim?.report.components.length ?? 0, selected: this.view.results.bim?.selected ?? null, cylinders: this.viewer.cylinderCount, solids: this.viewer.solidCount },
+      // Draws a bim_update report.json as a finished job's would be (the
+      // end-to-end test has no bim_update job on its rack scan).
+      showBimReport: (text: string, frame: BimFrame) => {
+        this.view.drawBimReport(parseBimReport(text), "report.json", frame);
+        this.view.frameResults();
+        this.renderResults();
+        this.renderLegend();
+      },
+      frameResults: () => this.view.frameResults(),
       // Where a drawn bim_update component is on the page (a test clicks there).
       componentOnPage: (guid: string) => {
-        const s = this.viewer.solidScreenPosition(guid);
+        const s = this.viewer.solidClickPoint(guid);
         if (!s) return null;
         const rect = this.viewer.renderer.domElement.getBoundingClientRect();
         return { x: rect.left + s.x, y: rect.top + s.y };

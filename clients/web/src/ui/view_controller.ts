@@ -231,7 +231,10 @@ export class ViewController {
   async showBimResults(job: Job, frame: BimFrame): Promise<void> {
     if (!job.artifacts.some((a) => a.name === "report.json")) return;
     const bytes = await this.client.downloadArtifact(job.id, "report.json");
-    const report = parseBimReport(new TextDecoder().decode(bytes));
+    this.drawBimReport(parseBimReport(new TextDecoder().decode(bytes)), job.id, frame);
+  }
+
+  drawBimReport(report: BimReport, jobId: string, frame: BimFrame): void {
     this.viewer.clearResults();
     this.shownPipes = [];
     const toLocal = this.bimToLocal(report, frame);
@@ -242,7 +245,7 @@ export class ViewController {
       points.push(componentCentre(c, toLocal));
     }
     this.measuredPoints = points;
-    this.results = { jobId: job.id, pipes: [], dimensions: [], edges: 0, bim: { report, frame, selected: null } };
+    this.results = { jobId, pipes: [], dimensions: [], edges: 0, bim: { report, frame, selected: null } };
   }
 
   private bimToLocal(report: BimReport, frame: BimFrame): (design: Vec3) => Vec3 {

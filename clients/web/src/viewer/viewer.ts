@@ -184,12 +184,22 @@ export class Viewer {
     return (hit?.object.userData.solidId as string | undefined) ?? null;
   }
 
-  // Where a drawn component's first mesh is on the page (tests click there).
-  solidScreenPosition(id: string): { x: number; y: number } | null {
-    const mesh = this.solids.get(id)?.[0];
+  // A canvas position where a click selects the component `id` (a point of
+  // its axis not covered by a nearer component), or null (tests click there).
+  solidClickPoint(id: string): { x: number; y: number } | null {
+    const mesh = this.solids.get(id)?.[0] as THREE.Mesh | undefined;
     if (!mesh) return null;
-    const p = mesh.position;
-    return this.project([p.x, p.y, p.z]);
+    mesh.updateMatrixWorld();
+    mesh.geometry.computeBoundingBox();
+    const box = mesh.geometry.boundingBox!;
+    const { width, height } = this.size;
+    for (let f = 0.5, k = 0; k < 40; k++, f = 0.5 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * 0.025) {
+      const local = new THREE.Vector3(0, box.min.y + f * (box.max.y - box.min.y), 0);
+      const p = mesh.localToWorld(local);
+      const s = this.project([p.x, p.y, p.z]);
+      if (s && s.x >= 0 && s.y >= 0 && s.x <= width && s.y <= height && this.solidAt(s.x, s.y) === id) return s;
+    }
+    return null;
   }
 
   pickAt(x: number, y: number): PickHit | null {
@@ -337,7 +347,7 @@ export class Viewer {
         const m = (o as THREE.Mesh).material as THREE.MeshBasicMaterial;
         const isMesh = (o as THREE.Mesh).isMesh;
         const base = isMesh ? (m.wireframe ? 0.9 : 0.7) : 0.35;
-        m.opacity = id === null ? base : key === id ? (isMesh ? 0.95 : 1) : base * 0.45;
+        m.opacity = id === null ? base : key === id ? (isMesh ? 0.95 : 1) : base * 0.6;
       }
     }
     this.requestRender();
