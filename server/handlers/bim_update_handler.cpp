@@ -96,8 +96,12 @@ Status BimUpdateHandler::Run(jobs::JobContext& context) {
   if (!scan.ok()) return scan.error();
   bim::BimUpdateOptions options = BimUpdateOptionsFrom(params, context.threads());
   options.design_name = design_input->file_name;
-  options.verdict.guid_key = "asbuilt/";
-  options.verdict.guid_key += context.job().id;
+  // GlobalIds of added components from the inputs, not the job: a re-run on
+  // the same scan and design updates the same objects in a BIM tool.
+  options.verdict.guid_key = "asbuilt/bim_update/";
+  options.verdict.guid_key += scan_input->sha256;
+  options.verdict.guid_key += "/";
+  options.verdict.guid_key += design_input->sha256;
   auto result = bim::RunBimUpdate(std::move(*scan), *design_file, options, progress.Sub(0.1, 0.9));
   if (!result.ok()) return result.error();  // "<stage>: reason" (the design's errors name its file)
   Summarise(context, *result);

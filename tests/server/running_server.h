@@ -123,16 +123,17 @@ inline std::unique_ptr<grpc::ClientContext> CallContext(std::chrono::seconds dea
   return context;
 }
 
-// Uploads a point cloud over the client stream in 1 MiB chunks with its
+// Uploads a dataset (a point cloud unless `kind` says) over the client stream in 1 MiB chunks with its
 // SHA-256 declared; the status (with the dataset when complete) in `status`,
 // the upload id the server sent first in `upload_id` when given.
 inline grpc::Status StreamUpload(v1::DatasetService::Stub& datasets, const std::string& bytes, const std::string& name,
-                                 v1::UploadStatus* status, std::string* upload_id = nullptr) {
+                                 v1::UploadStatus* status, std::string* upload_id = nullptr,
+                                 v1::DatasetKind kind = v1::DATASET_KIND_POINT_CLOUD) {
   auto context = CallContext();
   auto writer = datasets.UploadDataset(context.get(), status);
   v1::UploadDatasetRequest header;
   header.mutable_header()->set_name(name);
-  header.mutable_header()->set_kind(v1::DATASET_KIND_POINT_CLOUD);
+  header.mutable_header()->set_kind(kind);
   header.mutable_header()->set_total_size(bytes.size());
   header.mutable_header()->set_sha256(storage::Sha256Hex(bytes));
   if (writer->Write(header)) {
