@@ -119,7 +119,7 @@ TEST(MepCeilingScene, OptionsAtTheirLimitsBuildOrRefuseAsInvalid) {
     EXPECT_EQ(Count(*r, MepTruthStatus::kMissing).size(), 1u) << what;
     EXPECT_EQ(Count(*r, MepTruthStatus::kExtra).size(), 4u) << what;
     EXPECT_GT(r->scan.size(), 5'000u) << what;
-    EXPECT_LE(r->design.components.size(), static_cast<size_t>(c.components) + 12) << what;
+    EXPECT_LE(r->design.components.size(), static_cast<size_t>(c.components) * 11 / 10) << what;
   }
 }
 

@@ -54,11 +54,12 @@ MepRunRouter::MepRunRouter(MepLayout& layout, int run, MepSize size, const Vecto
       position_(start),
       direction_(direction.normalized()),
       main_line_(main_line),
-      previous_(previous) {}
+      previous_(previous),
+      min_z_(layout.zone_bottom) {}
 
 bool MepRunRouter::Clear(const AlignedBox3d& box) const {
   const MepLayout& l = *layout_;
-  if (box.min().z() < l.zone_bottom - 1e-9 || box.max().z() > l.zone_top + 1e-9) return false;
+  if (box.min().z() < min_z_ - 1e-9 || box.max().z() > l.zone_top + 1e-9) return false;
   const AlignedBox3d near_structure = Inflated(box, l.structure_clearance);
   for (const AlignedBox3d& o : l.obstacles) {
     if (o.intersects(near_structure)) return false;
@@ -190,6 +191,7 @@ std::optional<MepRunRouter> MepRunRouter::Tee(const Vector3d& branch, const MepS
   if (index < 0) return std::nullopt;
   position_ = centre + half_run * direction_;
   MepRunRouter branch_router(*layout_, run_, branch_size, centre + branch_length * out, out, false, index);
+  branch_router.min_z_ = min_z_;
   return branch_router;
 }
 

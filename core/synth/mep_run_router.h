@@ -40,6 +40,10 @@ class MepRunRouter {
   // router starts at the branch port heading along `branch`.
   std::optional<MepRunRouter> Tee(const Eigen::Vector3d& branch, const MepSize& branch_size);
 
+  // Lets the following pieces reach down to `z` (a drop below the MEP zone
+  // to a connection point); the zone's bottom by default.
+  void AllowDownTo(double z) { min_z_ = z; }
+
   // The longest straight (<= max_length) from here that stays clear.
   double FreeLength(double max_length) const;
   // Distance from the current point to the port after an elbow of this size.
@@ -60,6 +64,7 @@ class MepRunRouter {
   Eigen::Vector3d position_, direction_;
   bool main_line_;
   int previous_;
+  double min_z_;
 };
 
 }  // namespace asbuilt::synth

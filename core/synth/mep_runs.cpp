@@ -169,13 +169,34 @@ class RunPlanner {
     if (turn && Budget() > 2) {
       const Vector3d toward = rng_.Uniform() < 0.5 ? main_direction : Vector3d(-main_direction);
       const MepLayoutMark mark = Mark(l_, run);
+      const MepRunRouter before = branch;
       if (branch.Bend(toward) >= 0) {
         const double tail = branch.FreeLength(rng_.Uniform(1.0, 1.8));
-        if (tail >= 0.6 && branch.Straight(tail) >= 0) return true;
+        if (tail >= 0.6 && branch.Straight(tail) >= 0) {
+          TryDrop(run, branch);
+          return true;
+        }
         Rollback(l_, run, mark);
+        branch = before;
       }
     }
+    TryDrop(run, branch);
     return true;
+  }
+
+  // Some pipe branches end in a drop: a vertical elbow and a riser down to
+  // a connection point below the MEP zone (above the scanners' heads).
+  void TryDrop(int run, MepRunRouter& branch) {
+    if (branch.size().duct() || Budget() <= 2 || rng_.Uniform() >= 0.3) return;
+    const MepLayoutMark mark = Mark(l_, run);
+    const MepRunRouter before = branch;
+    branch.AllowDownTo(std::max(2.0, l_.zone_bottom - 0.8));
+    if (branch.Bend(-Vector3d::UnitZ()) >= 0) {
+      const double drop = branch.FreeLength(rng_.Uniform(0.4, 0.9));
+      if (drop >= 0.3 && branch.Straight(drop) >= 0) return;
+    }
+    Rollback(l_, run, mark);
+    branch = before;
   }
 
   MepLayout& l_;
