@@ -314,26 +314,9 @@ export class Viewer {
   // A component over the points, clickable by `id`: translucent and lit, or
   // a wireframe (a missing component at its design place).
   addSolid(id: string, solid: Solid, color: number, wireframe: boolean): void {
-    const geometry = solidGeometry(solid);
-    if (!geometry) return;
-    const material = wireframe
-      ? new THREE.MeshBasicMaterial({ color, wireframe: true, transparent: true, opacity: 0.9, depthTest: false })
-      : new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.7, side: THREE.DoubleSide, depthWrite: false, depthTest: false });
-    const mesh = new THREE.Mesh(geometry, material);
-    placeSolid(mesh, solid);
-    mesh.userData.solidId = id;
-    mesh.renderOrder = wireframe ? 6 : 5;
-    const objects: THREE.Object3D[] = [mesh];
-    if (!wireframe) {
-      const edges = new THREE.LineSegments(
-        new THREE.EdgesGeometry(geometry, 30),
-        new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.35, depthTest: false }),
-      );
-      edges.position.copy(mesh.position);
-      edges.quaternion.copy(mesh.quaternion);
-      edges.renderOrder = 6;
-      objects.push(edges);
-    }
+    const objects = this.drawSolid(solid, color, { opacity: wireframe ? 0.9 : 0.7, edgeOpacity: 0.35, wireframe });
+    if (objects.length === 0) return;
+    objects[0].userData.solidId = id;
     this.results.add(...objects);
     this.solids.set(id, objects);
     this.requestRender();
@@ -374,33 +357,37 @@ export class Viewer {
     this.requestRender();
   }
 
+  // A fitted pipe over the points (fit_pipes' result).
   addCylinder(start: Vec3, end: Vec3, radius: number, color: number): void {
-    const a = new THREE.Vector3(...start);
-    const b = new THREE.Vector3(...end);
-    const length = a.distanceTo(b);
-    if (!(length > 0) || !(radius > 0)) return;
-    const geometry = new THREE.CylinderGeometry(radius, radius, length, 40, 1, true);
-    const mesh = new THREE.Mesh(
-      geometry,
-      // Drawn over the points (no depth test): a result is never hidden by the scan it came from.
-      new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.62, side: THREE.DoubleSide, depthWrite: false, depthTest: false }),
-    );
-    mesh.position.copy(a).add(b).multiplyScalar(0.5);
-    mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), b.clone().sub(a).normalize());
+    this.results.add(...this.drawSolid({ kind: "cylinder", start, end, radius }, color, { opacity: 0.62, edgeOpacity: 0.85, wireframe: false }));
+    this.requestRender();
+  }
+
+  // The meshes of one solid: translucent and lit with white edges, or a
+  // wireframe. Drawn over the points (no depth test): a result is never
+  // hidden by the scan it came from.
+  private drawSolid(solid: Solid, color: number, look: { opacity: number; edgeOpacity: number; wireframe: boolean }): THREE.Object3D[] {
+    const geometry = solidGeometry(solid);
+    if (!geometry) return [];
+    const material = look.wireframe
+      ? new THREE.MeshBasicMaterial({ color, wireframe: true, transparent: true, opacity: look.opacity, depthTest: false })
+      : new THREE.MeshLambertMaterial({ color, transparent: true, opacity: look.opacity, side: THREE.DoubleSide, depthWrite: false, depthTest: false });
+    const mesh = new THREE.Mesh(geometry, material);
+    placeSolid(mesh, solid);
+    mesh.renderOrder = look.wireframe ? 6 : 5;
+    if (look.wireframe) return [mesh];
     const edges = new THREE.LineSegments(
-      new THREE.EdgesGeometry(new THREE.CylinderGeometry(radius, radius, length, 40, 1, true), 30),
-      new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.85, depthTest: false }),
+      new THREE.EdgesGeometry(geometry, 30),
+      new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: look.edgeOpacity, depthTest: false }),
     );
     edges.position.copy(mesh.position);
     edges.quaternion.copy(mesh.quaternion);
-    mesh.renderOrder = 5;
     edges.renderOrder = 6;
-    this.results.add(mesh, edges);
-    this.requestRender();
+    return [mesh, edges];
   }
 }
 
-const SEGMENTS = 32;
+const SEGMENTS = 40;
 
 function solidGeometry(solid: Solid): THREE.BufferGeometry | null {
   if (solid.kind === "sphere") return solid.radius > 0 ? new THREE.SphereGeometry(solid.radius, 20, 14) : null;
