@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "core/bim_update/run_axis.h"
 
@@ -35,7 +36,8 @@ double LineDistance(const Eigen::Vector3d& x, const Eigen::Vector3d& p, const Ei
 }
 
 // Geometric affinity in [0, 1] of a scanned segment to a design segment.
-double SegmentAffinity(const AsBuiltSegment& s, const DesignComponent& d, const MatchOptions& o) {
+double SegmentAffinity(const AsBuiltSegment& s, const DesignComponent& d, const MatchOptions& o,
+                       double max_distance) {
   const bool pipe_s = s.kind == DesignKind::kPipeSegment;
   const bool pipe_d = d.kind == DesignKind::kPipeSegment;
   if (pipe_s != pipe_d) return 0.0;
@@ -50,14 +52,14 @@ double SegmentAffinity(const AsBuiltSegment& s, const DesignComponent& d, const 
   const double cos_angle = std::abs(ds.dot(u)) / len_s;
   if (cos_angle < std::cos(o.max_angle_deg * std::numbers::pi / 180.0)) return 0.0;
   const double lateral = std::max(LineDistance(s.start, d.start, u), LineDistance(s.end, d.start, u));
-  if (lateral > o.max_distance) return 0.0;
+  if (lateral > max_distance) return 0.0;
   double t0 = (s.start - d.start).dot(u), t1 = (s.end - d.start).dot(u);
   if (t0 > t1) std::swap(t0, t1);
   const double overlap = std::min(t1, len_d) - std::max(t0, 0.0);
   const double overlap_ratio = overlap / std::min(len_s, len_d);
   if (overlap_ratio < 0.25) return 0.0;
   const double size_score = 1.0 - 0.5 * mismatch / o.size_tolerance;
-  const double lateral_score = 1.0 - lateral / o.max_distance;
+  const double lateral_score = 1.0 - lateral / max_distance;
   return size_score * lateral_score * std::min(1.0, overlap_ratio);
 }
 
@@ -167,6 +169,93 @@ bool ContinuesPieces(const AsBuiltModel& m, const std::vector<int>& pieces, int 
   return overlap < 0.2 * (t1 - t0);
 }
 
+// Which stretch of each scanned segment a design segment took (parameter
+// along the scanned axis from its start): two design segments may share a
+// scanned one only on different stretches, so parallel design pipes never
+// both take the same scanned pipe.
+class SegmentClaims {
+ public:
+  explicit SegmentClaims(const AsBuiltModel& m) : m_(m), claims_(m.segments.size()) {}
+
+  // The stretch of scanned segment s that design segment d covers.
+  std::pair<double, double> Stretch(int s, const DesignComponent& d) const {
+    const AsBuiltSegment& seg = m_.segments[static_cast<size_t>(s)];
+    const Eigen::Vector3d u = (seg.end - seg.start).normalized();
+    double t0 = (d.start - seg.start).dot(u), t1 = (d.end - seg.start).dot(u);
+    if (t0 > t1) std::swap(t0, t1);
+    return {std::max(t0, 0.0), std::min(t1, (seg.end - seg.start).norm())};
+  }
+
+  bool Free(int s, std::pair<double, double> stretch) const {
+    const double len = std::max(stretch.second - stretch.first, 1e-6);
+    for (const auto& [a, b] : claims_[static_cast<size_t>(s)]) {
+      const double overlap = std::min(b, stretch.second) - std::max(a, stretch.first);
+      if (overlap > std::max(0.05, 0.2 * len)) return false;
+    }
+    return true;
+  }
+
+  void Claim(int s, std::pair<double, double> stretch) { claims_[static_cast<size_t>(s)].push_back(stretch); }
+
+ private:
+  const AsBuiltModel& m_;
+  std::vector<std::vector<std::pair<double, double>>> claims_;
+};
+
+// Gives scanned segment p.scanned to design segment p.designed when its
+// stretch is free and it continues the design segment's other pieces.
+bool Assign(const DesignModel& design, const AsBuiltModel& m, const Pair& p, SegmentClaims* claims,
+            MatchResult* out) {
+  const DesignComponent& d = design.components[static_cast<size_t>(p.designed)];
+  ComponentMatch& cm = out->design[static_cast<size_t>(p.designed)];
+  auto& designs = out->designs_of_segment[static_cast<size_t>(p.scanned)];
+  if (std::find(designs.begin(), designs.end(), p.designed) != designs.end()) return false;
+  const auto stretch = claims->Stretch(p.scanned, d);
+  if (!claims->Free(p.scanned, stretch)) return false;
+  if (!cm.segments.empty() && !ContinuesPieces(m, cm.segments, p.scanned, d)) return false;
+  claims->Claim(p.scanned, stretch);
+  cm.segments.push_back(p.scanned);
+  cm.confidence = std::max(cm.confidence, p.score);
+  designs.push_back(p.designed);
+  if (out->design_of_segment[static_cast<size_t>(p.scanned)] < 0)
+    out->design_of_segment[static_cast<size_t>(p.scanned)] = p.designed;
+  return true;
+}
+
+// The second pass for rerouted runs: an unmatched design segment whose
+// design neighbours were found takes an unclaimed scanned segment farther
+// away than max_distance (up to reroute_factor times) when that one is
+// joined, within two scanned hops, to the neighbours' scanned pieces.
+void MatchReroutes(const DesignModel& design, const AsBuiltModel& m, const MatchOptions& o,
+                   const std::vector<std::vector<int>>& design_nb, const std::vector<std::vector<int>>& scanned_nb,
+                   SegmentClaims* claims, MatchResult* out) {
+  if (o.reroute_factor <= 1.0) return;
+  std::vector<Pair> pairs;
+  for (size_t d = 0; d < design.components.size(); ++d) {
+    if (!IsSegment(design.components[d].kind) || !out->design[d].segments.empty()) continue;
+    for (size_t s = 0; s < m.segments.size(); ++s) {
+      // Claimed scanned segments too: a rerouted run's pipe may carry several
+      // rerouted design segments, on stretches Assign checks are free.
+      const double a = SegmentAffinity(m.segments[s], design.components[d], o, o.reroute_factor * o.max_distance);
+      if (a <= 0) continue;
+      auto is_neighbour_piece = [&](int scanned) {
+        for (int dn : out->designs_of_segment[static_cast<size_t>(scanned)])
+          if (std::find(design_nb[d].begin(), design_nb[d].end(), dn) != design_nb[d].end()) return true;
+        return false;
+      };
+      bool joined = false;
+      for (int s2 : scanned_nb[s]) {
+        joined = joined || is_neighbour_piece(s2);
+        for (int s3 : scanned_nb[static_cast<size_t>(s2)]) joined = joined || is_neighbour_piece(s3);
+      }
+      if (joined) pairs.push_back({static_cast<int>(s), static_cast<int>(d), 0.5 * a});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.score > b.score; });
+  for (const Pair& p : pairs)
+    if (out->design[static_cast<size_t>(p.designed)].segments.empty()) Assign(design, m, p, claims, out);
+}
+
 void MatchSegments(const DesignModel& design, const AsBuiltModel& m, const MatchOptions& o,
                    const std::vector<std::vector<int>>& adjacency, MatchResult* out) {
   const size_t ns = m.segments.size(), nd = design.components.size();
@@ -174,7 +263,7 @@ void MatchSegments(const DesignModel& design, const AsBuiltModel& m, const Match
   for (size_t s = 0; s < ns; ++s)
     for (size_t d = 0; d < nd; ++d)
       if (IsSegment(design.components[d].kind))
-        affinity[s][d] = SegmentAffinity(m.segments[s], design.components[d], o);
+        affinity[s][d] = SegmentAffinity(m.segments[s], design.components[d], o, o.max_distance);
   // Topology: how well the scanned neighbours find partners among the
   // design neighbours. Parallel pipes of one size a few centimetres apart
   // score alike on geometry; their neighbours tell them apart.
@@ -198,16 +287,9 @@ void MatchSegments(const DesignModel& design, const AsBuiltModel& m, const Match
     }
   }
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.score > b.score; });
-  for (const Pair& p : pairs) {
-    if (out->design_of_segment[static_cast<size_t>(p.scanned)] >= 0) continue;
-    ComponentMatch& cm = out->design[static_cast<size_t>(p.designed)];
-    if (!cm.segments.empty() &&
-        !ContinuesPieces(m, cm.segments, p.scanned, design.components[static_cast<size_t>(p.designed)]))
-      continue;
-    cm.segments.push_back(p.scanned);
-    cm.confidence = std::max(cm.confidence, p.score);
-    out->design_of_segment[static_cast<size_t>(p.scanned)] = p.designed;
-  }
+  SegmentClaims claims(m);
+  for (const Pair& p : pairs) Assign(design, m, p, &claims, out);
+  MatchReroutes(design, m, o, design_nb, scanned_nb, &claims, out);
 }
 
 void MatchFittings(const DesignModel& design, const AsBuiltModel& m, const MatchOptions& o,
@@ -222,10 +304,9 @@ void MatchFittings(const DesignModel& design, const AsBuiltModel& m, const Match
       const double distance = (f.centre - c.start).norm();
       if (distance > o.max_distance) continue;
       int shared = 0;
-      for (int s : f.segments) {
-        const int ds = out->design_of_segment[static_cast<size_t>(s)];
-        if (ds >= 0 && std::find(adjacency[d].begin(), adjacency[d].end(), ds) != adjacency[d].end()) ++shared;
-      }
+      for (int s : f.segments)
+        for (int ds : out->designs_of_segment[static_cast<size_t>(s)])
+          if (std::find(adjacency[d].begin(), adjacency[d].end(), ds) != adjacency[d].end()) ++shared;
       const double kind_score = f.kind == c.fitting ? 1.0 : 0.5;
       const double score = kind_score * (1.0 - distance / o.max_distance) * (1.0 + shared);
       pairs.push_back({static_cast<int>(g), static_cast<int>(d), score});
@@ -281,6 +362,7 @@ Result<MatchResult> MatchToDesign(const DesignModel& design, const AsBuiltModel&
   MatchResult out;
   out.design.resize(design.components.size());
   out.design_of_segment.assign(as_built.segments.size(), -1);
+  out.designs_of_segment.assign(as_built.segments.size(), {});
   out.design_of_fitting.assign(as_built.fittings.size(), -1);
   const auto adjacency = DesignNeighbours(design);
   MatchSegments(design, as_built, options, adjacency, &out);

@@ -25,6 +25,11 @@ struct MatchOptions {
   double max_distance = 0.5;    // m; farther from its design candidate: unmatched (proto match_max_distance)
   double size_tolerance = 0.25; // relative section mismatch allowed (proto size_tolerance)
   double max_angle_deg = 15.0;  // axis direction mismatch allowed
+  // A design segment left unmatched whose design neighbours were found may
+  // match a scanned one up to this many times max_distance away when that
+  // one is joined (within two scanned hops) to those neighbours' scanned
+  // pieces: a rerouted run keeps its components.
+  double reroute_factor = 3.0;
 };
 
 struct ComponentMatch {
@@ -40,7 +45,12 @@ struct ComponentMatch {
 
 struct MatchResult {
   std::vector<ComponentMatch> design;       // one per DesignModel::components
-  std::vector<int> design_of_segment;       // per AsBuiltModel::segments: design index or -1 (extra)
+  // Per AsBuiltModel::segments: the design segments it is (a scanned pipe
+  // runs on through couplings and hidden fittings, so one scanned segment
+  // may be several collinear design segments, each on its own stretch),
+  // best first; empty = extra. design_of_segment: the first or -1.
+  std::vector<std::vector<int>> designs_of_segment;
+  std::vector<int> design_of_segment;
   std::vector<int> design_of_fitting;       // per AsBuiltModel::fittings: design index or -1
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 #include "core/bim_update/run_axis.h"
 
@@ -62,6 +63,17 @@ class Corrector {
       if (!IsSegment(c.kind) || cm.segments.empty()) continue;
       SegmentState& st = state_[d];
       st.axis = FitRunAxis(scan_.segments, cm.segments, c.end - c.start);
+      // A scanned pipe shared with collinear design segments runs past this
+      // one's ends: its seen extent is only this segment's stretch of it.
+      bool shared = false;
+      for (int piece : cm.segments) shared = shared || match_.designs_of_segment[static_cast<size_t>(piece)].size() > 1;
+      if (shared) {
+        double a = st.axis->Param(c.start), b = st.axis->Param(c.end);
+        if (a > b) std::swap(a, b);
+        st.axis->t_min = std::max(st.axis->t_min, a);
+        st.axis->t_max = std::min(st.axis->t_max, b);
+        if (st.axis->t_min >= st.axis->t_max) std::swap(st.axis->t_min, st.axis->t_max);
+      }
       st.start.seen = st.axis->t_min;
       st.end.seen = st.axis->t_max;
     }
@@ -224,6 +236,52 @@ class Corrector {
     if (scanned >= 0) centres_.push_back({f, scan_.fittings[static_cast<size_t>(scanned)].centre, false});
   }
 
+  // True when the design joins segment `segment` to another component at
+  // its start (side 0) or end (side 1).
+  bool JoinedAt(int segment, int side) const {
+    const DesignComponent& s = design_.components[static_cast<size_t>(segment)];
+    const Eigen::Vector3d end = side == 0 ? s.start : s.end;
+    const double tolerance = 0.5 * (s.end - s.start).norm();
+    for (int nb : adjacency_[static_cast<size_t>(segment)]) {
+      const DesignComponent& n = design_.components[static_cast<size_t>(nb)];
+      const double gap = std::min({(n.start - end).norm(), (n.end - end).norm()});
+      if (gap < tolerance && NearEnd(s, (n.start - end).norm() < (n.end - end).norm() ? n.start : n.end) == side)
+        return true;
+    }
+    return false;
+  }
+
+  // The axis parameters of the segment's two ends. Corrected ends are
+  // theirs. An end no fitting corrected is where the scan stopped seeing
+  // the pipe: short of its true end when the rest is hidden, or past it
+  // when the scanned pipe runs on into a neighbour the scan did not
+  // separate. The prior is the design's length from the other end when
+  // that one was corrected, else the design end on the as-built axis. The
+  // seen end stands within [-kShort, +kLong] of the prior (the pipe was
+  // installed a little shorter or longer than designed); beyond, the prior
+  // does. An open end (nothing joined there in the design) keeps a seen
+  // end beyond the prior: the pipe may really run on.
+  std::pair<double, double> EndParams(int d) const {
+    constexpr double kShort = 0.3, kLong = 0.5;
+    const SegmentState& st = state_[static_cast<size_t>(d)];
+    const DesignComponent& dc = design_.components[static_cast<size_t>(d)];
+    const RunAxis& a = *st.axis;
+    double t[2] = {st.start.Value(), st.end.Value()};
+    const EndVotes* votes[2] = {&st.start, &st.end};
+    const double length = (dc.end - dc.start).norm();
+    for (int side = 0; side < 2; ++side) {
+      if (votes[side]->weight > 0) continue;
+      const int other = 1 - side;
+      const double sign = side == 0 ? -1.0 : 1.0;  // outward along the axis
+      const double prior = votes[other]->weight > 0 ? t[other] + sign * length
+                                                    : a.Param(side == 0 ? dc.start : dc.end);
+      const double beyond = sign * (t[side] - prior);  // > 0: seen past the prior
+      const bool joined = JoinedAt(d, side);
+      if (beyond < -kShort || (joined && beyond > kLong)) t[side] = prior;
+    }
+    return {t[0], t[1]};
+  }
+
   CorrectedComponent Segment(size_t d) const {
     const DesignComponent& dc = design_.components[d];
     const SegmentState& st = state_[d];
@@ -231,8 +289,9 @@ class Corrector {
     out.present = true;
     out.placed = true;
     const RunAxis& a = *st.axis;
-    out.start = a.At(st.start.Value());
-    out.end = a.At(st.end.Value());
+    const auto [t_start, t_end] = EndParams(static_cast<int>(d));
+    out.start = a.At(t_start);
+    out.end = a.At(t_end);
     out.confidence = match_.design[d].confidence;
     out.corrections = st.start.corrections + st.end.corrections;
     // Section: inlier-weighted mean of the pieces', snapped to the design's when it agrees.
@@ -320,7 +379,8 @@ class Corrector {
 Result<CorrectionResult> CorrectWithDesignPriors(const DesignModel& design, const AsBuiltModel& as_built,
                                                  const MatchResult& match, const CorrectionOptions& options) {
   if (match.design.size() != design.components.size() ||
-      match.design_of_segment.size() != as_built.segments.size())
+      match.design_of_segment.size() != as_built.segments.size() ||
+      match.designs_of_segment.size() != as_built.segments.size())
     return Error{ErrorCode::kInvalidArgument, "the match result is not for this design and scan"};
   if (!(options.size_snap_tolerance >= 0 && options.size_snap_tolerance < 1))
     return Error{ErrorCode::kInvalidArgument, "size_snap_tolerance must be in [0, 1)"};
