@@ -1,7 +1,7 @@
 // Scan-to-design registration (issue 7, step 2) beside Open3D's FPFH + Fast
 // Global Registration + point-to-plane ICP, on the same data in one run.
 //
-//   asbuilt-bench-registration [--points 2000000] [--seed 2026] [--threads 0] [--feature-voxel 0] [--fgr-only]
+//   asbuilt-bench-registration [--points 2000000] [--seed 2026] [--threads 0] [--feature-voxel 0] [--fgr-only | --ransac-only]
 //
 // Data: the generated MEP ceiling (core/synth/mep_ceiling_scene.h), its
 // design (structure boxes + MEP) and its multi-station scan in the scanner
@@ -161,6 +161,7 @@ double RunAsBuilt(const Data& d, registration::RegistrationMode mode, int thread
              "{} ICP points, {} ICP iterations\n",
              "", report->feature_voxel_size, report->scan_feature_points, report->design_feature_points,
              report->feature_matches, report->tuple_matches, report->icp_points, report->fine.iterations);
+  for (const std::string& note : report->notes) fmt::print("{:<34} note: {}\n", "", note);
   return report->feature_voxel_size;
 }
 
@@ -229,9 +230,11 @@ int main(int argc, char** argv) {
   int threads = 0;
   double feature_voxel = 0.0;
   bool fgr_only = false;
+  bool ransac_only = false;
   app.add_option("--points", points, "scan points of the generated MEP ceiling");
   app.add_option("--feature-voxel", feature_voxel, "feature voxel (m) of both; 0 = the one AsBuilt derives");
   app.add_flag("--fgr-only", fgr_only, "AsBuilt's FGR mode only");
+  app.add_flag("--ransac-only", ransac_only, "AsBuilt's RANSAC mode only");
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--threads", threads, "AsBuilt threads (0 = all cores; Open3D uses OpenMP's default)");
   CLI11_PARSE(app, argc, argv);
@@ -245,11 +248,13 @@ int main(int argc, char** argv) {
              d.icp_source.size());
   fmt::print("{:<36} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>9} {:>8} {:>8}\n", "method", "coarse s", "fine s",
              "total s", "c. deg", "c. mm", "angle deg", "worst mm", "rmse mm", "fitness");
-  const double voxel = RunAsBuilt(d, asbuilt::registration::RegistrationMode::kFgrIcp, threads, feature_voxel,
-                                  "AsBuilt FGR + staged ICP");
+  const double voxel = ransac_only ? 0.0
+                                   : RunAsBuilt(d, asbuilt::registration::RegistrationMode::kFgrIcp, threads,
+                                                feature_voxel, "AsBuilt FGR + staged ICP");
   if (fgr_only) return 0;
   RunAsBuilt(d, asbuilt::registration::RegistrationMode::kRansacIcp, threads, feature_voxel,
              "AsBuilt RANSAC + staged ICP");
+  if (ransac_only) return 0;
   RunOpen3d(d, voxel);
   return 0;
 }

@@ -18,7 +18,7 @@ struct RansacOptions {
   double max_correspondence_distance = 0.075;  // m: inlier distance of a hypothesis
   double similarity = 0.9;                     // edge-length ratio for prerejection, [0, 1)
   int correspondence_randomness = 5;           // a sample's match is one of this many nearest features
-  double inlier_fraction = 0.05;               // a hypothesis needs this share of source inliers
+  double inlier_fraction = 0.25;               // a hypothesis needs this share of source inliers
   uint64_t seed = 1;                           // PCL draws with rand(): seeded with srand
 };
 

@@ -391,6 +391,12 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
   } else {
     const Clock::time_point icp_start = Clock::now();
     auto fine = PointToPlaneIcp(*source, target, local, icp, progress.Sub(0.75, 1.0));
+    if (!fine.ok() && fine.error().code == ErrorCode::kDegenerate) {
+      return MakeError(ErrorCode::kDegenerate,
+                       fmt::format("registration failed after {}: {}; the coarse pose is likely wrong (try another "
+                                   "mode or a finer feature_voxel_size)",
+                                   coarse.method, fine.error().message));
+    }
     if (!fine.ok()) return fine.error();
     local = fine->source_to_target;
     report.fine = StepFrom("point-to-plane icp", fine->quality, fine->iterations, SecondsSince(icp_start));
