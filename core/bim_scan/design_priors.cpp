@@ -25,6 +25,7 @@ MepPriors PriorsFrom(const bim::DesignModel& design, const Eigen::Vector3d& orig
       if (s->shape == bim::SectionShape::kRectangular && s->width > 0.0 && s->height > 0.0) {
         duct_lo = std::min({duct_lo, s->width, s->height});
         duct_hi = std::max({duct_hi, s->width, s->height});
+        p.duct_sections.emplace_back(s->width, s->height);
       }
     }
     if (c.fitting == bim::FittingKind::kNone) continue;

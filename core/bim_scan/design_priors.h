@@ -24,6 +24,7 @@ struct FittingPrior {
 struct MepPriors {
   double min_pipe_radius = 0.01, max_pipe_radius = 0.4;
   double min_duct_side = 0.08, max_duct_side = 2.5;  // width or height of a rectangular section
+  std::vector<Eigen::Vector2d> duct_sections;          // (width, height) of the design's rectangular sections
   std::vector<FittingPrior> fittings;
 };
 

@@ -67,34 +67,41 @@ std::optional<Strip> StripOf(const PointCloud& cloud, const std::vector<uint32_t
   return s;
 }
 
-// The highest points (99.5 %) on the vertical planes through the strip's
-// edges, within its extent; the number of them in `count`.
+// The highest points on the vertical planes through the strip's edges,
+// within its extent: 99.5 % per slice along it, the median over the slices
+// (a hanger on a side lifts one slice); the number of side points in `count`.
 double SideTop(const PointCloud& cloud, const Strip& s, double max_side, double tol, size_t* count) {
-  std::vector<double> z;
+  std::array<std::vector<double>, kSlices> z;
+  *count = 0;
   for (const Eigen::Vector3f& q : cloud.positions()) {
     const Vector3d p = q.cast<double>();
     if (p.z() < s.z + tol || p.z() > s.z + max_side) continue;
     const double t = s.axis.dot(p);
     if (t < s.t0 || t > s.t1) continue;
-    if (std::abs(std::abs(s.across.dot(p) - s.c) - 0.5 * s.width) <= tol) z.push_back(p.z());
+    if (std::abs(std::abs(s.across.dot(p) - s.c) - 0.5 * s.width) > tol) continue;
+    const int k = std::clamp(static_cast<int>((t - s.t0) / (s.t1 - s.t0) * kSlices), 0, kSlices - 1);
+    z[static_cast<size_t>(k)].push_back(p.z());
+    ++*count;
   }
-  *count = z.size();
-  return z.empty() ? s.z : Quantile(z, 0.995);
+  std::vector<double> tops;
+  for (const auto& slice : z) {
+    if (slice.size() >= 3) tops.push_back(Quantile(slice, 0.995));
+  }
+  return tops.empty() ? s.z : Quantile(tops, 0.5);
 }
 
-bool MostlyCovered(const PointCloud& cloud, const std::vector<uint32_t>& region,
-                   const std::vector<StraightPiece>& found, double tol) {
-  size_t covered = 0;
+// The region's points no found piece has: a side-based piece may cover one
+// leg of an L-shaped bottom, or one stretch of a long one.
+std::vector<uint32_t> Uncovered(const PointCloud& cloud, const std::vector<uint32_t>& region,
+                                const std::vector<StraightPiece>& found, double tol) {
+  std::vector<uint32_t> out;
   for (const uint32_t i : region) {
     const Vector3d p = cloud.positions()[i].cast<double>();
-    for (const StraightPiece& f : found) {
-      if (OnPieceSurface(f, p, tol)) {
-        ++covered;
-        break;
-      }
+    if (std::none_of(found.begin(), found.end(), [&](const StraightPiece& f) { return OnPieceSurface(f, p, tol); })) {
+      out.push_back(i);
     }
   }
-  return 2 * covered >= region.size();
+  return out;
 }
 
 }  // namespace
@@ -106,11 +113,13 @@ std::vector<StraightPiece> DuctsFromBottoms(const PointCloud& cloud, const Cloud
   std::vector<StraightPiece> out;
   for (const auto& region : regions) {
     if (region.size() < 200) continue;
-    const auto strip = StripOf(cloud, region, search);
-    if (!strip || MostlyCovered(cloud, region, found, tol)) continue;
+    const std::vector<uint32_t> open = Uncovered(cloud, region, found, tol);
+    if (open.size() < 200) continue;
+    const auto strip = StripOf(cloud, open, search);
+    if (!strip) continue;
     size_t side_points = 0;
     const double top = SideTop(cloud, *strip, search.max_side_m, tol, &side_points);
-    const double height = top - strip->z;
+    const double height = CompletedHeight(strip->width, top - strip->z, search);
     if (side_points < 10 || height < search.min_side_m) continue;
     StraightPiece p;
     p.kind = bim::DesignKind::kDuctSegment;

@@ -17,9 +17,9 @@
 
 namespace asbuilt::bim_scan {
 
-// Pieces from the horizontal regions not mostly covered by `found` (the
-// pieces built from side faces). A strip without points on its sides (no
-// height) gives none.
+// Pieces from the points of horizontal regions that `found` (the pieces
+// built from side faces) does not cover. A strip without points on its
+// sides (no height) gives none.
 std::vector<StraightPiece> DuctsFromBottoms(const PointCloud& cloud, const CloudScale& scale,
                                             const std::vector<std::vector<uint32_t>>& regions,
                                             const std::vector<StraightPiece>& found, const DuctSearch& search);

@@ -108,16 +108,25 @@ std::vector<Eigen::Vector2d> BottomPoints(const PointCloud& cloud, const Face& s
 }
 
 // The top edge of a vertical face: the highest scan points on its plane
-// within its extent (99.5 %).
+// (99.5 %) in each of five slices along it, the median of those, so that a
+// hanger strap on the side (coplanar, reaching up to the slab) in one slice
+// does not lift the top.
 double TopHeight(const PointCloud& cloud, const Face& side, double bottom_z, double max_side, double tol) {
-  std::vector<double> z;
+  constexpr int kSlices = 5;
+  std::vector<std::vector<double>> z(kSlices);
+  const double length = std::max(side.t1 - side.t0, 1e-6);
   for (const Eigen::Vector3f& q : cloud.positions()) {
     const Vector3d p = q.cast<double>();
     if (p.z() < bottom_z || p.z() > bottom_z + max_side || std::abs(side.plane.Distance(p)) > tol) continue;
     const double t = side.axis.dot(p);
-    if (t >= side.t0 && t <= side.t1) z.push_back(p.z());
+    if (t < side.t0 || t > side.t1) continue;
+    z[static_cast<size_t>(std::clamp(static_cast<int>((t - side.t0) / length * kSlices), 0, kSlices - 1))].push_back(p.z());
   }
-  return z.empty() ? side.z1 : Quantile(z, 0.995);
+  std::vector<double> tops;
+  for (const auto& slice : z) {
+    if (slice.size() >= 3) tops.push_back(Quantile(slice, 0.995));
+  }
+  return tops.empty() ? side.z1 : Quantile(tops, 0.5);
 }
 
 // The contiguous occupied extent of the offsets on the side given by sign,
@@ -222,7 +231,7 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
     sides = 2;
     rms = 0.5 * (rms + g->plane.rms);
   }
-  const double height = top - *bottom_z;
+  const double height = CompletedHeight(width, top - *bottom_z, search);
   if (height < search.min_side_m || height > search.max_side_m) return std::nullopt;
   StraightPiece p;
   p.kind = bim::DesignKind::kDuctSegment;
@@ -230,7 +239,7 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
   p.width_axis = side.plane.normal * sign;
   const Vector3d on_face = side.plane.centroid - side.axis * side.axis.dot(side.plane.centroid);
   p.point = on_face + p.width_axis * (0.5 * width);
-  p.point.z() = 0.5 * (*bottom_z + top);
+  p.point.z() = *bottom_z + 0.5 * height;
   p.width = width;
   p.height = height;
   p.t0 = t0 - p.direction.dot(p.point);
@@ -271,6 +280,15 @@ void Absorb(StraightPiece& a, const StraightPiece& b) {
 }
 
 }  // namespace
+
+double CompletedHeight(double width, double height, const DuctSearch& search) {
+  double best = height;
+  for (const Eigen::Vector2d& s : search.sections) {
+    if (std::abs(s.x() - width) > 0.1 * s.x() || s.y() < height + 0.03) continue;
+    if (best == height || s.y() < best) best = s.y();
+  }
+  return best;
+}
 
 std::vector<StraightPiece> DetectDuctPieces(const PointCloud& instance, const CloudScale& scale,
                                             const std::vector<std::vector<uint32_t>>& regions,

@@ -13,6 +13,7 @@
 // faces are all vertical and have no bottom).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -25,7 +26,15 @@ namespace asbuilt::bim_scan {
 struct DuctSearch {
   double min_side_m = 0.08;  // smallest width or height of a duct
   double max_side_m = 2.5;
+  // The design's rectangular sections (width, height): a side seen only in
+  // its lower part (the stations below, pipes in the way) gives too low a
+  // top; a height more than 3 cm under the design height of a section of
+  // the same width (10 %) takes that height (a prior on sizes).
+  std::vector<Eigen::Vector2d> sections;
 };
+
+// The measured height, or the design height it falls short of (see above).
+double CompletedHeight(double width, double height, const DuctSearch& search);
 
 // `regions`: the instance's region-growing regions (point indices). Needs
 // nothing else from the cloud than positions.

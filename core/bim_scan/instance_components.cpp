@@ -84,7 +84,7 @@ Result<InstancePieces> ExtractInstancePieces(const PointCloud& scan, std::span<c
       out.structure.push_back(indices[i]);
     }
   }
-  out.pieces = DetectDuctPieces(cloud, scale, faces, DuctSearch{priors.min_duct_side, priors.max_duct_side});
+  out.pieces = DetectDuctPieces(cloud, scale, faces, DuctSearch{priors.min_duct_side, priors.max_duct_side, priors.duct_sections});
   std::vector<uint32_t> region = OutsideDucts(cloud, out.pieces, tol);
   std::erase_if(region, [&](uint32_t i) { return on_structure[i] != 0; });
   if (!progress.Update("components", 0.35)) {
