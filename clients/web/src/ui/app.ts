@@ -373,7 +373,7 @@ export class App {
     this.statusBar.append(
       h("span", {}, h("b", {}, fmt.count(s.loadedPoints)), ` of ${fmt.count(s.totalPoints)} points`),
       h("span", {}, `${s.loadedTiles} / ${s.tiles} tiles${s.budgetCapped ? " · capped: slow renderer" : ""}`),
-      h("span", {}, s.firstPointsMs !== null ? `first points ${(s.firstPointsMs / 1000).toFixed(2)} s${s.builtNow ? " (view built)" : ""}` : "loading view…"),
+      h("span", { "data-testid": "view-state" }, s.firstPointsMs !== null ? `first points ${(s.firstPointsMs / 1000).toFixed(2)} s${s.builtNow ? " (view built)" : ""}` : s.waitingForView ? "the server is preparing this cloud's view (once per upload, ~1 s per million points)…" : "loading view…"),
       h("span", { class: "mono" }, `origin ${o.map((v) => v.toFixed(3)).join(", ")}`),
     );
   }

@@ -27,7 +27,12 @@ export interface ViewStatus {
   indexMs: number | null;
   builtNow: boolean;
   budgetCapped: boolean;  // the renderer was too slow for more points
+  waitingForView: boolean;  // the index is slow in coming: the server is still building the view
 }
+
+// An index that takes longer than this is being built (an upload that just
+// finished): the status bar says so instead of a bare "loading".
+const SLOW_INDEX_MS = 1500;
 
 const SLOW_FRAME_MS = 400;
 const MIN_CAPPED_POINTS = 250_000;
@@ -77,8 +82,14 @@ export class ViewController {
 
   async open(dataset: Pick<Dataset, "id" | "name"> & { provenance?: Dataset["provenance"] }): Promise<void> {
     this.close();
-    this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false, budgetCapped: false };
+    this.status = { datasetId: dataset.id, name: dataset.name, totalPoints: 0, loadedPoints: 0, tiles: 0, loadedTiles: 0, openedAt: performance.now(), firstPointsMs: null, indexMs: null, builtNow: false, budgetCapped: false, waitingForView: false };
     this.onStatus(this.status);
+    const status = this.status;
+    setTimeout(() => {
+      if (this.status !== status || status.indexMs !== null) return;
+      status.waitingForView = true;
+      this.onStatus(status);
+    }, SLOW_INDEX_MS);
     const loader = new LodLoader(this.client, dataset.id, { addTilePart: (p) => this.addPart(p) });
     this.loader = loader;
     loader.onError = (e) => this.onError(e as Error);
@@ -93,7 +104,7 @@ export class ViewController {
     this.layer.setClassScheme(classSchemeOf(dataset));
     this.viewer.setLayer(this.layer);
     this.viewer.frame(min, max);
-    Object.assign(this.status, { totalPoints: index.pointCount, tiles: index.tiles.length, indexMs: performance.now() - this.status.openedAt, builtNow: index.builtNow });
+    Object.assign(this.status, { totalPoints: index.pointCount, tiles: index.tiles.length, indexMs: performance.now() - this.status.openedAt, builtNow: index.builtNow, waitingForView: false });
     this.publish();
     this.drawPicks();
     void loader.update(this.viewer.cameraView());
