@@ -357,6 +357,12 @@ std::vector<Junction> FindJunctions(std::vector<StraightPiece>& pieces, const Me
     }
     TrimLegs(j, pieces, tolerance);
   }
+  // A fitting whose legs were all trimmed away (short pieces, a wrong pair)
+  // has nothing seen to stand on: its points stay with whatever else they are.
+  std::erase_if(junctions, [&](const Junction& j) {
+    return std::none_of(j.pieces.begin(), j.pieces.end(),
+                        [&](int k) { return Alive(pieces[static_cast<size_t>(k)]); });
+  });
   return junctions;
 }
 

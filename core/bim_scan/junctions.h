@@ -11,7 +11,8 @@
 // Then every leg is trimmed (never extended) to end at the fitting's
 // centre-to-port distance: the nearest design fitting of that kind
 // (design_priors.h), else ASME B16.9 (long-radius elbow, straight tee), else
-// the geometry (a duct elbow's corner at the other leg's half width).
+// the geometry (a duct elbow's corner at the other leg's half width). A
+// fitting none of whose legs survives the trimming is dropped.
 #pragma once
 
 #include <Eigen/Core>
