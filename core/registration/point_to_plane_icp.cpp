@@ -96,7 +96,8 @@ std::vector<double> StageDistances(const IcpOptions& options) {
   return stages;
 }
 
-// Every k-th point so that at most `count` remain (empty: all of them).
+}  // namespace
+
 std::vector<Eigen::Vector3d> EvenSubset(std::span<const Eigen::Vector3d> points, size_t count) {
   std::vector<Eigen::Vector3d> subset;
   if (count == 0 || points.size() <= count) return subset;
@@ -104,8 +105,6 @@ std::vector<Eigen::Vector3d> EvenSubset(std::span<const Eigen::Vector3d> points,
   for (size_t k = 0; k < count; ++k) subset.push_back(points[k * points.size() / count]);
   return subset;
 }
-
-}  // namespace
 
 IcpTarget::IcpTarget(std::vector<Eigen::Vector3f> points, std::vector<Eigen::Vector3f> normals, double spacing)
     : points_(std::move(points)), normals_(std::move(normals)), spacing_(spacing), tree_(points_) {}

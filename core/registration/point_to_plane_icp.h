@@ -71,6 +71,10 @@ Result<IcpResult> PointToPlaneIcp(std::span<const Eigen::Vector3d> source, const
                                   const Eigen::Isometry3d& initial, const IcpOptions& options,
                                   const Progress& progress = {});
 
+// Every k-th point so that `count` remain, evenly over the input; empty
+// when the input has no more than `count` points (then use it whole).
+std::vector<Eigen::Vector3d> EvenSubset(std::span<const Eigen::Vector3d> points, size_t count);
+
 AlignmentQuality EvaluateAlignment(std::span<const Eigen::Vector3d> source, const IcpTarget& target,
                                    const Eigen::Isometry3d& source_to_target, double distance, int threads = 0);
 

@@ -219,5 +219,15 @@ inline double AngleErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d&
 inline double DisplacementAt(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Eigen::Vector3d& at) {
   return (a * at - b * at).norm();
 }
+// The largest displacement over the corners of `bounds` (rotation error included).
+inline double WorstDisplacement(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const Bounds3d& bounds) {
+  double worst = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1) ? bounds.max.x() : bounds.min.x(), (corner & 2) ? bounds.max.y() : bounds.min.y(),
+                            (corner & 4) ? bounds.max.z() : bounds.min.z());
+    worst = std::max(worst, DisplacementAt(a, b, p));
+  }
+  return worst;
+}
 
 }  // namespace asbuilt::registration::testing

@@ -72,12 +72,11 @@ Result<std::vector<Eigen::Vector3d>> IcpSource(const PointCloud& local_scan, con
                                                const Progress& progress) {
   auto voxels = VoxelDownsample(local_scan, VoxelOptions{options.icp_voxel_size}, progress);
   if (!voxels.ok()) return voxels.error();
-  const size_t n = voxels->size();
-  const size_t keep = std::min(n, options.max_icp_points);
   std::vector<Eigen::Vector3d> points;
-  points.reserve(keep);
-  for (size_t k = 0; k < keep; ++k) points.push_back(voxels->positions()[k * n / keep].cast<double>());
-  return points;
+  points.reserve(voxels->size());
+  for (const Eigen::Vector3f& p : voxels->positions()) points.push_back(p.cast<double>());
+  std::vector<Eigen::Vector3d> kept = EvenSubset(points, options.max_icp_points);
+  return kept.empty() ? points : kept;
 }
 
 Error NoOverlap(const AlignmentQuality& q, double min_fraction) {
@@ -173,14 +172,6 @@ std::vector<Eigen::Isometry3d> FgrAlternatives(const std::vector<Eigen::Isometry
   return out;
 }
 
-std::vector<Eigen::Vector3d> StridedSubset(std::span<const Eigen::Vector3d> points, size_t count) {
-  std::vector<Eigen::Vector3d> out;
-  const size_t keep = std::min(points.size(), count);
-  out.reserve(keep);
-  for (size_t k = 0; k < keep; ++k) out.push_back(points[k * points.size() / keep]);
-  return out;
-}
-
 // Runs ICP on an even subset from the coarse pose and from each alternative
 // and keeps the start whose ICP ends with the most structure within the last
 // distance: on a column grid, a pose one bay off also converges, to fewer
@@ -188,7 +179,8 @@ std::vector<Eigen::Vector3d> StridedSubset(std::span<const Eigen::Vector3d> poin
 Result<size_t> ChooseStart(const CoarseOutcome& coarse, std::span<const Eigen::Vector3d> source,
                            const IcpTarget& target, IcpOptions icp, const Progress& progress) {
   if (coarse.alternatives.empty()) return size_t{0};
-  const std::vector<Eigen::Vector3d> subset = StridedSubset(source, icp.early_stage_points);
+  const std::vector<Eigen::Vector3d> few = EvenSubset(source, icp.early_stage_points);
+  const std::span<const Eigen::Vector3d> subset = few.empty() ? source : std::span<const Eigen::Vector3d>(few);
   icp.early_stage_points = 0;
   size_t best = 0;
   double best_fitness = -1.0;

@@ -34,12 +34,8 @@ void ExpectPose(const RegistrationReport& report, const ScanScene& scene, double
   EXPECT_LE(AngleErrorDeg(report.scan_to_design, scene.scan_to_design), max_deg);
   EXPECT_LE(DisplacementAt(report.scan_to_design, scene.scan_to_design, centre), max_m);
   // Over the whole floor (corners of the scan's bounds), rotation error included.
-  const Bounds3d b = FiniteBounds(scene.scan);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1) ? b.max.x() : b.min.x(), (corner & 2) ? b.max.y() : b.min.y(),
-                            (corner & 4) ? b.max.z() : b.min.z());
-    EXPECT_LE(DisplacementAt(report.scan_to_design, scene.scan_to_design, p), 2.0 * max_m);
-  }
+  EXPECT_LE(testing::WorstDisplacement(report.scan_to_design, scene.scan_to_design, FiniteBounds(scene.scan)),
+            2.0 * max_m);
 }
 
 TEST(ScanRegistrationTest, FgrIcpRecoversTheGeoreferencedPose) {
