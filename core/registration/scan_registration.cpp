@@ -347,6 +347,14 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
     auto global = GlobalRegistration(*local_scan, design, design_origin, r, report, progress.Sub(0.05, 0.6));
     if (!global.ok()) return global.error();
     coarse = std::move(*global);
+    // A box-shaped floor's structure fits nearly as well after half a turn
+    // about any of its axes through the design's centre (the local origin;
+    // upside down the floor slab takes the soffit's place): RANSAC ended
+    // there on the generated ceiling (76 % vs 88 % inliers), so those twins
+    // of the coarse pose get an ICP trial too.
+    for (int axis = 2; axis >= 0; --axis) {
+      coarse.alternatives.push_back(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::Unit(axis)) * coarse.local);
+    }
   } else {
     const Eigen::Isometry3d start_pose =
         options.mode == RegistrationMode::kIcpOnly ? options.initial_scan_to_design : Eigen::Isometry3d::Identity();
@@ -363,8 +371,8 @@ Result<RegistrationReport> RegisterScanToDesign(const PointCloud& scan, const bi
   if (!chosen.ok()) return chosen.error();
   if (*chosen > 0) {
     coarse.local = coarse.alternatives[*chosen - 1];
-    report.notes.push_back(fmt::format("FGR: a wider graduated non-convexity level (alternative {} of {}) gave the "
-                                       "better ICP fit and was kept",
+    report.notes.push_back(fmt::format("coarse: alternative start {} of {} (a wider FGR level or a half-turn twin "
+                                       "of the coarse pose) gave the better ICP fit and was kept",
                                        *chosen, coarse.alternatives.size()));
   }
   const AlignmentQuality coarse_quality =
