@@ -91,6 +91,32 @@ std::optional<double> BottomHeight(const PointCloud& cloud, const Face& side, co
   return best;
 }
 
+// Without a horizontal region (a bottom seen by few points, split into
+// pieces under the region size): the densest 1 cm level of the raw points
+// beside the face's middle, at most `window` below its lower edge, when it
+// holds 30 points or more.
+std::optional<double> RawBottomHeight(const PointCloud& cloud, const Face& side, double window, double max_side,
+                                      double tol) {
+  const double margin = 0.1 * (side.t1 - side.t0);
+  const int bins = static_cast<int>(std::ceil((window + 0.01) / 0.01));
+  std::vector<int> hist(static_cast<size_t>(bins), 0);
+  std::vector<double> sum(static_cast<size_t>(bins), 0.0);
+  for (const Eigen::Vector3f& q : cloud.positions()) {
+    const Vector3d p = q.cast<double>();
+    const double dz = side.z0 + 0.01 - p.z();
+    if (dz < 0.0 || dz >= window + 0.01) continue;
+    const double t = side.axis.dot(p);
+    const double off = std::abs(side.plane.Distance(p));
+    if (t < side.t0 + margin || t > side.t1 - margin || off <= tol || off > max_side) continue;
+    const auto b = static_cast<size_t>(dz / 0.01);
+    ++hist[b];
+    sum[b] += p.z();
+  }
+  const auto peak = static_cast<size_t>(std::max_element(hist.begin(), hist.end()) - hist.begin());
+  if (hist[peak] < 30) return std::nullopt;
+  return sum[peak] / hist[peak];
+}
+
 // The scan points on the bottom plane beside a vertical face, within the
 // middle of its extent: (t along the face's axis, across-offset along its
 // normal). Raw points, not a region's: the region lost the edges.
@@ -210,7 +236,9 @@ std::optional<StraightPiece> PieceFromSide(const PointCloud& cloud, const CloudS
   const double tol = std::max(3.0 * scale.noise, 0.004);
   // Pipes below a duct hide the lower part of its sides from the stations:
   // the bottom may lie well below a side's lowest points.
-  const auto bottom_z = BottomHeight(cloud, side, faces, std::max(0.15, 5.0 * scale.spacing), search.max_side_m);
+  const double window = std::max(0.15, 5.0 * scale.spacing);
+  auto bottom_z = BottomHeight(cloud, side, faces, window, search.max_side_m);
+  if (!bottom_z) bottom_z = RawBottomHeight(cloud, side, window, search.max_side_m, tol);
   if (!bottom_z) return std::nullopt;
   const std::vector<Eigen::Vector2d> bottom = BottomPoints(cloud, side, *bottom_z, tol);
   if (bottom.size() < 30) return std::nullopt;
