@@ -66,8 +66,8 @@ TEST(MepCeiling, ClassesAgainstTheGeneratedTruth) {
     ::testing::Test::RecordProperty(name + "_recall", std::to_string(s.recall));
   }
   ::testing::Test::RecordProperty("miou", std::to_string(m->mean_iou));
-  // Measured (seed 5, generator of 2026-12-12 13:30): mIoU 0.71; other
-  // 0.82, pipe 0.80, duct 0.92, elbow 0.88, tee 0.22, reducer 0.63,
+  // Measured (seed 5, generator of 2026-12-12 13:30): mIoU 0.72; other
+  // 0.84, pipe 0.80, duct 0.94, elbow 0.88, tee 0.22, reducer 0.63,
   // structure 1.00. Below the 0.85 (docs/bim-scan.md, limits):
   // pipes seen by few points are not all found and their fittings go with
   // them; duct tees whose branch is not found stay duct; the fitting
