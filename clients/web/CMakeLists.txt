@@ -42,4 +42,13 @@ if(TARGET asbuiltd AND EXISTS "${PROJECT_SOURCE_DIR}/tools/asbuilt_synth/CMakeLi
            WORKING_DIRECTORY "${web_app}")
   set_tests_properties(web.e2e_dashboard PROPERTIES LABELS web FIXTURES_REQUIRED web_dist SKIP_RETURN_CODE 77
                        TIMEOUT 1200 RUN_SERIAL TRUE)
+  # A BIM update from the page: a generated MEP floor (scan + IFC) uploaded,
+  # bim_update submitted, its components drawn over the scan (~1 min).
+  add_test(NAME web.e2e_bim_update
+           COMMAND bash -c "if [ ! -x \"\${ASBUILT_CHROMIUM:-/usr/bin/chromium}\" ]; then echo 'chromium not installed (apt-get install chromium): skipped'; exit 77; fi; exec node e2e/bim_update_e2e.mjs \"$@\""
+                   e2e --asbuiltd $<TARGET_FILE:asbuiltd> --synth $<TARGET_FILE:asbuilt-synth>
+                   --static "${web_build}/dist" --work "${web_build}/e2e-work-bim" --artifacts "${web_build}/e2e-artifacts"
+           WORKING_DIRECTORY "${web_app}")
+  set_tests_properties(web.e2e_bim_update PROPERTIES LABELS web FIXTURES_REQUIRED web_dist SKIP_RETURN_CODE 77
+                       TIMEOUT 900 RUN_SERIAL TRUE)
 endif()

@@ -29,6 +29,21 @@ describe("AsbuiltClient over gRPC-web", () => {
     expect(sent.seeds[0]).toEqual({ objectId: "P1", role: SeedRole.OBJECT, points: [{ x: 500001.25, y: 4000002.5, z: 103.1 }] });
   });
 
+  it("submits bim_update with the scan as input and the design in its params", async () => {
+    const gw = fakeGateway(() => ({ messages: [Job.toBinary(Job.create({ id: "job_2", type: JobType.BIM_UPDATE, state: JobState.QUEUED }))] }));
+    const client = new AsbuiltClient({ baseUrl: "http://h", fetch: gw.fetch });
+    expect((await client.submitBimUpdate("ds_scan", "ds_design", "bim update")).id).toBe("job_2");
+    const sent = SubmitJobRequest.fromBinary(gw.calls[0].request);
+    expect(sent.type).toBe(JobType.BIM_UPDATE);
+    expect(sent.inputs[0].source).toEqual({ oneofKind: "datasetId", datasetId: "ds_scan" });
+    expect(sent.seeds).toEqual([]);
+    expect(sent.params?.params.oneofKind).toBe("bimUpdate");
+    const params = sent.params!.params as { oneofKind: "bimUpdate"; bimUpdate: { design?: { source: unknown }; voxelSize: number } };
+    expect(params.bimUpdate.design?.source).toEqual({ oneofKind: "datasetId", datasetId: "ds_design" });
+    expect(params.bimUpdate.voxelSize).toBe(0);  // the server's default
+    expect(sent.name).toBe("bim update");
+  });
+
   it("sends no authorization header without a token", async () => {
     const gw = fakeGateway(() => ({ messages: [Job.toBinary(Job.create({ id: "job_1" }))] }));
     await new AsbuiltClient({ baseUrl: "http://h", fetch: gw.fetch }).getJob("job_1");

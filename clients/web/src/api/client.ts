@@ -11,6 +11,7 @@ import { DatasetKind, type Dataset, type UploadStatus } from "../gen/asbuilt/v1/
 import { HealthServiceClient } from "../gen/asbuilt/v1/health.client";
 import { JobServiceClient } from "../gen/asbuilt/v1/jobs.client";
 import { JobState, JobType, SeedRole, type Job, type JobEvent, type SeedGroup } from "../gen/asbuilt/v1/jobs";
+import { BimUpdateParams, JobParams } from "../gen/asbuilt/v1/job_params";
 import { ViewServiceClient } from "../gen/asbuilt/v1/views.client";
 import type { ViewIndex, ViewTile } from "../gen/asbuilt/v1/views";
 import { toApiError } from "./errors";
@@ -159,10 +160,15 @@ export class AsbuiltClient {
       name,
     );
   }
-  private submit(type: JobType, datasetId: string, seeds: SeedGroup[], name: string): Promise<Job> {
+  // bim_update: the open scan against a design model dataset (IFC), defaults otherwise.
+  submitBimUpdate(scanId: string, designId: string, name = ""): Promise<Job> {
+    const bimUpdate = BimUpdateParams.create({ design: { source: { oneofKind: "datasetId", datasetId: designId } } });
+    return this.submit(JobType.BIM_UPDATE, scanId, [], name, JobParams.create({ params: { oneofKind: "bimUpdate", bimUpdate } }));
+  }
+  private submit(type: JobType, datasetId: string, seeds: SeedGroup[], name: string, params?: JobParams): Promise<Job> {
     return this.call("SubmitJob", (o) =>
       this.jobs.submitJob(
-        { type, inputs: [{ source: { oneofKind: "datasetId", datasetId } }], seeds, priority: 0, name },
+        { type, params, inputs: [{ source: { oneofKind: "datasetId", datasetId } }], seeds, priority: 0, name },
         o,
       ),
     );

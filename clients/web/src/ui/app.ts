@@ -4,7 +4,7 @@
 import { AsbuiltClient, type Vec3 } from "../api/client";
 import type { ApiError } from "../api/errors";
 import { browserResumeStore, Uploader } from "../api/uploader";
-import type { Dataset } from "../gen/asbuilt/v1/datasets";
+import { DatasetKind, type Dataset } from "../gen/asbuilt/v1/datasets";
 import { JobState, JobType, type Job } from "../gen/asbuilt/v1/jobs";
 import { PickGroups, toGlobal, type SeedTarget } from "../picks/pick_groups";
 import { classLegend, classSchemeOf, hexCss, type ColorMode } from "../viewer/colors";
@@ -40,6 +40,7 @@ export class App {
   private readonly legend = h("div", { class: "legend", "data-testid": "legend" });
   private bimSort: { key: BimSortKey; descending: boolean } = { key: "deviation", descending: true };
   private tool: Tool = "orbit";
+  private picksPanel: PicksPanel | null = null;
   private readonly viewport: HTMLElement;
   private token: string;
 
@@ -71,6 +72,7 @@ export class App {
       // Nothing to ask for: asbuiltd builds an uploaded cloud's view in the
       // background (StackOptions::prepare_views), so its first open is warm.
       uploaded: () => undefined,
+      listed: (all) => this.picksPanel?.setDesigns(all.filter((d) => d.kind === DatasetKind.DESIGN_MODEL).map((d) => ({ id: d.id, name: d.name }))),
     });
     this.jobs = new JobsPanel(this.client, {
       notify: (m, k) => this.notify(m, k),
@@ -120,7 +122,8 @@ export class App {
     help.addEventListener("click", helpDialog);
     const header = h("header", { class: "topbar" }, h("div", { class: "brand" }, h("span", { class: "logo" }, "◆"), h("span", {}, "AsBuilt"), h("span", { class: "brand-sub" }, "Scan to model")), h("div", { class: "topbar-right" }, this.serverBadge, tokenButton, help));
     const toolbar = this.toolbar();
-    const picksPanel = new PicksPanel(this.picks, { fitPipes: () => void this.fitPipes(), measure: () => void this.measure(), seedMode: (t) => this.setTool(t) });
+    const picksPanel = new PicksPanel(this.picks, { fitPipes: () => void this.fitPipes(), measure: () => void this.measure(), bimUpdate: (d) => void this.bimUpdate(d), seedMode: (t) => this.setTool(t) });
+    this.picksPanel = picksPanel;
     const left = h("aside", { class: "sidebar left" }, this.datasets.element, this.jobs.element);
     const center = h("main", { class: "center" }, h("div", { class: "viewer-head" }, this.viewerTitle, toolbar), viewport, this.statusBar);
     const right = h(
@@ -223,6 +226,19 @@ export class App {
       const { ground, component } = this.picks.measureSeeds();
       const job = await this.client.submitMeasure(id, ground, component, "measure");
       this.notify(`Submitted measure (${job.id})`);
+      this.jobs.add(job);
+    } catch (e) {
+      this.error(e as Error);
+    }
+  }
+
+  private async bimUpdate(designId: string | null): Promise<void> {
+    const id = this.currentDataset();
+    if (!id) return this.notify("Open the scan first", "error");
+    if (!designId) return this.notify("Upload a design model (IFC) first", "error");
+    try {
+      const job = await this.client.submitBimUpdate(id, designId, "bim update");
+      this.notify(`Submitted bim_update (${job.id})`);
       this.jobs.add(job);
     } catch (e) {
       this.error(e as Error);
@@ -420,6 +436,7 @@ export class App {
       f: () => this.view.frameAll(),
       u: () => this.datasets.chooseFiles(),
       m: () => void this.measure(),
+      b: () => void this.bimUpdate(this.picksPanel?.designId ?? null),
       Enter: () => void this.fitPipes(),
       Backspace: () => this.picks.undo(),
       Escape: () => this.setTool("orbit"),

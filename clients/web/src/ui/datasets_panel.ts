@@ -19,6 +19,7 @@ export interface DatasetsPanelHooks {
   open(dataset: Pick<Dataset, "id" | "name">): void;
   notify(message: string, kind?: "error" | "info"): void;
   uploaded(dataset: Dataset): void;
+  listed?(datasets: readonly Dataset[]): void;  // after every refresh
 }
 
 export class DatasetsPanel {
@@ -83,6 +84,7 @@ export class DatasetsPanel {
     try {
       this.datasets = await this.client.listDatasets();
       this.render();
+      this.hooks.listed?.(this.datasets);
     } catch (e) {
       this.hooks.notify((e as Error).message, "error");
     }

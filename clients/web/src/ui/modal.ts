@@ -74,6 +74,7 @@ export const SHORTCUTS: [string, string][] = [
   ["G / C", "Pick the ground / component seed for measure"],
   ["Enter", "Submit fit_pipes with the picked objects"],
   ["M", "Submit measure with the ground and component seeds"],
+  ["B", "Submit bim_update: the open scan against the chosen design model (IFC)"],
   ["F", "Frame the whole cloud"],
   ["1–5", "Colour by height, intensity, RGB, segment, class"],
   ["+ / −", "Point size"],

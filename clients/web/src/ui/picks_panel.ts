@@ -6,6 +6,7 @@ import { clear, h } from "./dom";
 export interface PicksPanelHooks {
   fitPipes(): void;
   measure(): void;
+  bimUpdate(designId: string): void;
   seedMode(target: "ground" | "component"): void;
 }
 
@@ -15,6 +16,8 @@ export class PicksPanel {
   readonly element: HTMLElement;
   private readonly body: HTMLElement;
   private readonly footer: HTMLElement;
+  private designs: { id: string; name: string }[] = [];
+  private readonly designSelect = h("select", { class: "select", "data-testid": "bim-design", title: "Design model (IFC) to compare the open scan with" });
 
   constructor(
     private readonly picks: PickGroups,
@@ -72,6 +75,25 @@ export class PicksPanel {
     this.body.append(h("h3", {}, "Measure seeds"), seeds);
     clear(this.footer);
     this.footer.append(h("div", { class: "submit-row" }, fit, measure));
+    if (this.designs.length) {
+      const update = h("button", { class: "btn", "data-testid": "submit-bim", title: "B: register the open scan to the design, match, correct, write the updated IFC" }, "Update BIM");
+      update.addEventListener("click", () => this.hooks.bimUpdate(this.designSelect.value));
+      this.footer.append(h("div", { class: "submit-row bim-row" }, this.designSelect, update));
+    }
+  }
+
+  // The design models a bim_update can compare the open scan with.
+  setDesigns(designs: { id: string; name: string }[]): void {
+    const chosen = this.designSelect.value;
+    this.designs = designs;
+    clear(this.designSelect);
+    for (const d of designs) this.designSelect.append(h("option", { value: d.id }, d.name));
+    if (designs.some((d) => d.id === chosen)) this.designSelect.value = chosen;
+    this.render();
+  }
+
+  get designId(): string | null {
+    return this.designs.length ? this.designSelect.value : null;
   }
 }
 
