@@ -48,19 +48,6 @@ class BimUpdateEndToEnd : public ::testing::Test {
     return status.dataset().id();
   }
 
-  std::string Download(const std::string& job, const std::string& name) {
-    auto context = CallContext();
-    v1::DownloadArtifactRequest request;
-    request.set_job_id(job);
-    request.set_name(name);
-    auto reader = server_.artifacts->DownloadArtifact(context.get(), request);
-    std::string bytes;
-    v1::DataChunk chunk;
-    while (reader->Read(&chunk)) bytes += chunk.data();
-    EXPECT_TRUE(reader->Finish().ok()) << name;
-    return bytes;
-  }
-
   // The job through gRPC; the artifacts' bytes by name.
   std::map<std::string, std::string> ViaGrpc() {
     const std::string scan = Upload(scan_, "scan.ply", v1::DATASET_KIND_POINT_CLOUD);
@@ -69,14 +56,9 @@ class BimUpdateEndToEnd : public ::testing::Test {
     submit.set_type(v1::JOB_TYPE_BIM_UPDATE);
     submit.add_inputs()->set_dataset_id(scan);
     submit.mutable_params()->mutable_bim_update()->mutable_design()->set_dataset_id(design);
-    v1::Job job;
-    auto context = CallContext();
-    const grpc::Status st = server_.jobs->SubmitJob(context.get(), submit, &job);
-    EXPECT_TRUE(st.ok()) << st.error_message();
-    const v1::Job done = WaitFinal(*server_.jobs, job.id());
-    EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error().reason();
+    const v1::Job done = SubmitAndWait(*server_.jobs, submit);
     std::map<std::string, std::string> out;
-    for (const auto& a : done.artifacts()) out[a.name()] = Download(job.id(), a.name());
+    for (const auto& a : done.artifacts()) out[a.name()] = DownloadArtifactBytes(*server_.artifacts, done.id(), a.name());
     return out;
   }
 

@@ -127,22 +127,9 @@ class FitPipesEndToEnd : public ::testing::Test {
     submit.set_type(v1::JOB_TYPE_FIT_PIPES);
     submit.add_inputs()->set_dataset_id(dataset);
     ToProto(seeds_, &submit);
-    v1::Job job;
-    auto context = CallContext();
-    const grpc::Status st = server_.jobs->SubmitJob(context.get(), submit, &job);
-    EXPECT_TRUE(st.ok()) << st.error_message();
-    const v1::Job done = WaitFinal(*server_.jobs, job.id());
-    EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error().reason();
-    auto download = CallContext();
-    v1::DownloadArtifactRequest request;
-    request.set_job_id(job.id());
-    request.set_name("report.json");
-    auto reader = server_.artifacts->DownloadArtifact(download.get(), request);
-    std::string data;
-    v1::DataChunk chunk;
-    while (reader->Read(&chunk)) data += chunk.data();
-    EXPECT_TRUE(reader->Finish().ok());
-    return json::parse(data);
+    const v1::Job done = SubmitAndWait(*server_.jobs, submit);
+    const std::string data = DownloadArtifactBytes(*server_.artifacts, done.id(), "report.json");
+    return data.empty() ? json{} : json::parse(data);
   }
 
   json ViaRest(const std::string& dataset) {

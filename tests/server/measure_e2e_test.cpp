@@ -67,21 +67,8 @@ class MeasureEndToEnd : public ::testing::Test {
       point->set_y(p.y());
       point->set_z(p.z());
     }
-    v1::Job job;
-    auto context = CallContext();
-    const grpc::Status st = server_.jobs->SubmitJob(context.get(), submit, &job);
-    EXPECT_TRUE(st.ok()) << st.error_message();
-    const v1::Job done = WaitFinal(*server_.jobs, job.id());
-    EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error().reason();
-    auto download = CallContext();
-    v1::DownloadArtifactRequest request;
-    request.set_job_id(job.id());
-    request.set_name("report.json");
-    auto reader = server_.artifacts->DownloadArtifact(download.get(), request);
-    std::string data;
-    v1::DataChunk chunk;
-    while (reader->Read(&chunk)) data += chunk.data();
-    EXPECT_TRUE(reader->Finish().ok());
+    const v1::Job done = SubmitAndWait(*server_.jobs, submit);
+    const std::string data = DownloadArtifactBytes(*server_.artifacts, done.id(), "report.json");
     return data.empty() ? json{} : json::parse(data);
   }
 

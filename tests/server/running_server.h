@@ -169,6 +169,35 @@ inline v1::Job WaitFinal(v1::JobService::Stub& jobs, const std::string& id) {
   return job;
 }
 
+// Submits a job over gRPC and waits for it; the final job (a failed
+// submission or a job that did not succeed is a test failure).
+inline v1::Job SubmitAndWait(v1::JobService::Stub& jobs, const v1::SubmitJobRequest& submit) {
+  v1::Job job;
+  auto context = CallContext();
+  const grpc::Status st = jobs.SubmitJob(context.get(), submit, &job);
+  EXPECT_TRUE(st.ok()) << st.error_message();
+  if (!st.ok()) return job;
+  const v1::Job done = WaitFinal(jobs, job.id());
+  EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error().reason();
+  return done;
+}
+
+// A job's artifact over the download stream ("" when it fails: a test failure).
+inline std::string DownloadArtifactBytes(v1::ArtifactService::Stub& artifacts, const std::string& job,
+                                         const std::string& name) {
+  auto context = CallContext();
+  v1::DownloadArtifactRequest request;
+  request.set_job_id(job);
+  request.set_name(name);
+  auto reader = artifacts.DownloadArtifact(context.get(), request);
+  std::string bytes;
+  v1::DataChunk chunk;
+  while (reader->Read(&chunk)) bytes += chunk.data();
+  const grpc::Status st = reader->Finish();
+  EXPECT_TRUE(st.ok()) << name << ": " << st.error_message();
+  return st.ok() ? bytes : std::string();
+}
+
 inline std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
