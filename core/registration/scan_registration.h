@@ -8,6 +8,9 @@
 //           samples), then Fast Global Registration (mutual + tuple-tested
 //           correspondences, Geman-McClure with graduated non-convexity) or
 //           RANSAC with prerejection (PCL);
+//   start:  the coarse pose, FGR's wider non-convexity levels and the
+//           coarse pose's half-turn twins each get an ICP trial on a subset;
+//           the one ending with the most structure inliers is kept;
 //   fine:   point-to-plane ICP of the scan onto the structure only, scan
 //           points without a structure partner within the correspondence
 //           distance trimmed, the distance halved stage by stage.
@@ -80,7 +83,7 @@ struct RegistrationStep {
   size_t correspondences = 0;  // inliers at `distance`
   double distance = 0.0;       // m, the correspondence distance of rmse and fitness
   int iterations = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;        // coarse: features, global step and the ICP trials of the candidate starts
 };
 
 struct RegistrationReport {
