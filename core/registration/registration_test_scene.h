@@ -16,31 +16,13 @@
 
 #include "core/bim/design_model.h"
 #include "core/cloud/point_cloud.h"
-#include <random>
+#include "core/synth/rng.h"
 
 namespace asbuilt::registration::testing {
 
 inline const Eigen::Vector3d kGeoOrigin(500000.0, 4000000.0, 100.0);
 
-// Seeded draws that are the same on every platform (the std distributions
-// are not): uniform from 53 bits, normal by Box-Muller.
-class SceneRng {
- public:
-  explicit SceneRng(uint64_t seed) : engine_(seed) {}
-  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  double Normal(double mean, double sigma) {
-    const double u = std::max(Uniform(), 1e-300);
-    return mean + sigma * std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * Uniform());
-  }
-  uint64_t Count(double expected) {
-    const double whole = std::floor(expected);
-    return static_cast<uint64_t>(whole) + (Uniform() < expected - whole ? 1 : 0);
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using SceneRng = synth::Rng;  // seeded, the same on every platform
 
 inline bim::StructuralElement MakeBox(bim::StructureKind kind, const Eigen::Vector3d& min_corner,
                                       const Eigen::Vector3d& max_corner) {
@@ -114,7 +96,7 @@ inline void SampleFace(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int
                        double noise, SceneRng& rng, std::vector<Eigen::Vector3d>& out) {
   const int b = (axis + 1) % 3, c = (axis + 2) % 3;
   const double area = (hi[b] - lo[b]) * (hi[c] - lo[c]);
-  const uint64_t n = rng.Count(area * density);
+  const uint64_t n = rng.StochasticRound(area * density);
   for (uint64_t i = 0; i < n; ++i) {
     Eigen::Vector3d p;
     p[axis] = (positive ? hi[axis] : lo[axis]) + (positive ? 1.0 : -1.0) * rng.Normal(0.0, noise);
@@ -141,7 +123,7 @@ inline void SampleCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, d
   if (u.norm() < 1e-6) u = Eigen::Vector3d::UnitX();
   u.normalize();
   const Eigen::Vector3d v = d.cross(u);
-  const uint64_t n = rng.Count(density * 2.0 * std::numbers::pi * radius * (b - a).norm() * 0.6);
+  const uint64_t n = rng.StochasticRound(density * 2.0 * std::numbers::pi * radius * (b - a).norm() * 0.6);
   for (uint64_t i = 0; i < n; ++i) {
     const double t = rng.Uniform(0.0, (b - a).norm());
     // The lower 60 % of the mantle (v points down for a horizontal run): what a scanner below sees.
