@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import fixture from "./bim_report.fixture.json?raw";
 import {
-  applyTransform, componentColor, DEVIATION_BANDS, deviationColor, deviationText, drawnGeometry, EXTRA_COLOR,
+  applyTransform, componentColor, DEVIATION_BANDS, deviationColor, deviationMm, deviationText, drawnGeometry, EXTRA_COLOR,
   geometryLines, invertRigid, MISSING_COLOR, parseBimReport, sortComponents, typeLabel,
 } from "./bim_report";
 
@@ -80,6 +80,8 @@ describe("deviation colours", () => {
     expect(deviationText(0.004)).toBe("4.0 mm");
     expect(deviationText(0.182)).toBe("182 mm");
     expect(deviationText(null)).toBe("—");
+    expect(deviationMm(0.0625)).toBe("62.5");
+    expect(deviationMm(0.283)).toBe("283");
   });
 });
 

@@ -223,7 +223,12 @@ export function sortComponents(list: readonly BimComponent[], key: BimSortKey, d
 // ---- text ----
 
 export function deviationText(d: number | null): string {
-  return d === null ? "—" : `${(d * 1000).toFixed(d < 0.1 ? 1 : 0)} mm`;
+  return d === null ? "—" : `${deviationMm(d)} mm`;
+}
+
+// The number alone, for a column headed in mm.
+export function deviationMm(d: number | null): string {
+  return d === null ? "—" : (d * 1000).toFixed(d < 0.1 ? 1 : 0);
 }
 
 export function typeLabel(c: BimComponent): string {

@@ -8,7 +8,7 @@ import { DatasetKind, type Dataset } from "../gen/asbuilt/v1/datasets";
 import { JobState, JobType, type Job } from "../gen/asbuilt/v1/jobs";
 import { PickGroups, toGlobal, type SeedTarget } from "../picks/pick_groups";
 import { classLegend, classSchemeOf, hexCss, type ColorMode } from "../viewer/colors";
-import { DEVIATION_BANDS, EXTRA_COLOR, MISSING_COLOR, deviationText, geometryLines, parseBimReport, sortComponents, typeLabel, type BimComponent, type BimSortKey } from "../results/bim_report";
+import { DEVIATION_BANDS, EXTRA_COLOR, MISSING_COLOR, deviationMm, deviationText, geometryLines, parseBimReport, sortComponents, typeLabel, type BimComponent, type BimSortKey } from "../results/bim_report";
 import { Viewer } from "../viewer/viewer";
 import { DatasetsPanel } from "./datasets_panel";
 import { clear, h } from "./dom";
@@ -354,10 +354,10 @@ export class App {
       });
       return th;
     };
-    const table = h("table", { class: "result-table bim-table" }, h("tr", {}, head("guid", "Component"), head("type", "Type"), head("status", "Status"), head("deviation", "Dev.")));
+    const table = h("table", { class: "result-table bim-table" }, h("tr", {}, head("guid", "Component"), head("type", "Type"), head("status", "Status"), head("deviation", "Dev. mm")));
     for (const c of sortComponents(components, this.bimSort.key, this.bimSort.descending)) {
       const row = h("tr", { class: c.guid === selected ? "selected" : "", "data-testid": "bim-row", "data-guid": c.guid, "data-status": c.status, "data-deviation": c.deviation ?? "" },
-        h("td", { class: "ellipsis", title: c.guid }, c.name || c.guid), h("td", {}, typeLabel(c)), h("td", {}, h("span", { class: `bim-status ${c.status}` }, c.status)), h("td", { class: "mono num" }, deviationText(c.deviation)));
+        h("td", { class: "ellipsis", title: c.guid }, c.name || c.guid), h("td", {}, typeLabel(c)), h("td", {}, h("span", { class: `bim-status ${c.status}` }, c.status)), h("td", { class: "mono num" }, deviationMm(c.deviation)));
       row.addEventListener("click", () => this.selectComponent(c.guid === selected ? null : c.guid, c.guid !== selected));
       table.append(row);
     }
