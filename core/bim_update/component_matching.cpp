@@ -23,10 +23,12 @@ double SectionMismatch(const DesignSection& a, const DesignSection& b) {
                : std::numeric_limits<double>::infinity();
   }
   if (a.shape == SectionShape::kRound) return std::abs(a.radius - b.radius) / std::max(b.radius, 1e-6);
-  // Rectangles: the scan does not know which side the file calls width.
+  // Rectangles: a scanner below a duct sees its bottom and the lower part
+  // of its sides, not its top, so a scanned height is half as telling as a
+  // width; and a vertical duct's sides are either way round.
   auto rel = [](double x, double y) { return std::abs(x - y) / std::max(y, 1e-6); };
-  const double same = std::max(rel(a.width, b.width), rel(a.height, b.height));
-  const double swapped = std::max(rel(a.width, b.height), rel(a.height, b.width));
+  const double same = std::max(rel(a.width, b.width), 0.5 * rel(a.height, b.height));
+  const double swapped = std::max(rel(a.width, b.height), 0.5 * rel(a.height, b.width));
   return std::min(same, swapped);
 }
 

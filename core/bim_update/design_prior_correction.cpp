@@ -282,6 +282,22 @@ class Corrector {
     return {t[0], t[1]};
   }
 
+  // The design's height kept for a scanned duct whose height differs: the
+  // scanned axis is the middle of the scanned height, and it is the bottom
+  // the scan saw, so the axis moves to the middle of the design's height
+  // above that bottom.
+  static void KeepSeenBottom(const DesignSection& scanned, const DesignSection& design, CorrectedComponent* c) {
+    const Eigen::Vector3d axis = c->end - c->start;
+    if (c->width_axis.isZero() || axis.norm() <= 0) return;
+    Eigen::Vector3d up = axis.normalized().cross(c->width_axis).normalized();
+    if (up.z() < 0) up = -up;
+    if (up.z() < 0.7) return;  // not a horizontal duct: no bottom to keep
+    const double dh = scanned.height - design.height;
+    if (std::abs(dh) < 0.005) return;
+    c->start -= 0.5 * dh * up;
+    c->end -= 0.5 * dh * up;
+  }
+
   CorrectedComponent Segment(size_t d) const {
     const DesignComponent& dc = design_.components[d];
     const SegmentState& st = state_[d];
@@ -310,16 +326,24 @@ class Corrector {
     scanned.width = w / wsum;
     scanned.height = h / wsum;
     out.section = dc.section;
-    const double rel = scanned.shape == SectionShape::kRound
-                           ? std::abs(scanned.radius - dc.section.radius) / std::max(dc.section.radius, 1e-6)
-                           : std::max(std::abs(std::max(scanned.width, scanned.height) -
-                                               std::max(dc.section.width, dc.section.height)),
-                                      std::abs(std::min(scanned.width, scanned.height) -
-                                               std::min(dc.section.width, dc.section.height))) /
-                                 std::max(std::min(dc.section.width, dc.section.height), 1e-6);
-    if (dc.section.shape != SectionShape::kUnknown && rel > options_.size_snap_tolerance) {
-      out.section = scanned;
-      out.size_differs = true;
+    if (dc.section.shape == SectionShape::kRound) {
+      const double rel = std::abs(scanned.radius - dc.section.radius) / std::max(dc.section.radius, 1e-6);
+      if (rel > options_.size_snap_tolerance) {
+        out.section = scanned;
+        out.size_differs = true;
+      }
+    } else if (dc.section.shape == SectionShape::kRectangular && scanned.shape == SectionShape::kRectangular) {
+      // Widths decide: the scan sees a duct's bottom across, but not its top
+      // (its height comes from the sides' visible part), so a height alone
+      // never rewrites the design's section.
+      const double across = std::min(std::abs(scanned.width - dc.section.width) / std::max(dc.section.width, 1e-6),
+                                     std::abs(scanned.width - dc.section.height) / std::max(dc.section.height, 1e-6));
+      if (across > options_.size_snap_tolerance) {
+        out.section = scanned;
+        out.size_differs = true;
+      } else {
+        KeepSeenBottom(scanned, dc.section, &out);
+      }
     }
     return out;
   }
