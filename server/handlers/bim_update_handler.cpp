@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "asbuilt/v1/datasets.pb.h"
 #include "asbuilt/v1/job_params.pb.h"
 #include "core/bim_update/bim_update_report.h"
 #include "core/bim_update/deviation_plan.h"
@@ -14,8 +15,10 @@
 #include "server/handlers/bim_update_options.h"
 #include "server/handlers/job_inputs.h"
 #include "server/handlers/measure_cloud_input.h"
+#include "server/handlers/output_dataset.h"
 #include "server/handlers/scratch_file.h"
 #include "server/inspect/dataset_inspector.h"
+#include "server/storage/safe_names.h"
 
 namespace asbuilt::handlers {
 namespace {
@@ -51,7 +54,27 @@ void Summarise(jobs::JobContext& context, const bim::BimUpdateResult& r) {
   for (const std::string& note : r.design.notes) (void)context.AddMessage(storage::MessageLevel::kWarning, note);
 }
 
-Status WriteClassesCloud(jobs::JobContext& context, PointCloud&& cloud, const bim::AsBuiltModel& m) {
+// classes.ply is also a dataset of its own (inspected like an upload), so
+// the dashboard can open it with its class palette and the components.
+Status RegisterClassesCloud(jobs::JobContext& context, const ResolvedInput& scan, const std::filesystem::path& file,
+                            const storage::ArtifactRecord& artifact) {
+  auto metadata = inspect::InspectDataset(storage::DatasetKind::kPointCloud, file);
+  if (!metadata.ok())
+    return MakeError(ErrorCode::kInternal, "classes.ply does not inspect: " + metadata.error().message);
+  OutputDataset dataset;
+  dataset.id = storage::NewId(storage::IdKind::kDataset);
+  std::string fallback = "classes of ";
+  fallback += context.job().id;
+  dataset.name = DerivedName(scan.display_name, " (bim_update classes)", fallback);
+  dataset.kind = storage::DatasetKind::kPointCloud;
+  dataset.file_name = DerivedName(std::filesystem::path(scan.file_name).stem().string(), "-classes.ply", "classes.ply");
+  dataset.metadata = metadata->SerializeAsString();
+  auto registered = RegisterOutputDataset(context, dataset, artifact);
+  return registered.ok() ? Status::Ok() : Status(registered.error());
+}
+
+Status WriteClassesCloud(jobs::JobContext& context, const ResolvedInput& scan, PointCloud&& cloud,
+                         const bim::AsBuiltModel& m) {
   cloud.normals().clear();
   cloud.curvature().clear();
   cloud.labels().resize(cloud.size());
@@ -62,7 +85,8 @@ Status WriteClassesCloud(jobs::JobContext& context, PointCloud&& cloud, const bi
   ScratchFile file(context.blobs(), context.job().id, "classes.ply");
   if (auto st = io::WritePointCloud(file.path().string(), cloud); !st.ok()) return st;
   auto artifact = context.WriteArtifactFile("classes.ply", inspect::MediaTypeForFormat("ply"), file.path());
-  return artifact.ok() ? Status::Ok() : Status(artifact.error());
+  if (!artifact.ok()) return artifact.error();
+  return RegisterClassesCloud(context, scan, file.path(), *artifact);
 }
 
 Status WriteOutputs(jobs::JobContext& context, const bim::BimUpdateResult& r, const std::string& ifc_name) {
@@ -106,7 +130,7 @@ Status BimUpdateHandler::Run(jobs::JobContext& context) {
   if (!result.ok()) return result.error();  // "<stage>: reason" (the design's errors name its file)
   Summarise(context, *result);
   if (Status st = WriteOutputs(context, *result, UpdatedName(design_input->file_name)); !st.ok()) return st;
-  return WriteClassesCloud(context, std::move(result->scan), result->as_built);
+  return WriteClassesCloud(context, *scan_input, std::move(result->scan), result->as_built);
 }
 
 }  // namespace asbuilt::handlers

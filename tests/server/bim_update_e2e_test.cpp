@@ -107,6 +107,14 @@ TEST_F(BimUpdateEndToEnd, GrpcAndRunGiveTheUpdatedIfcAndTheSameReport) {
   EXPECT_GE(report.at("summary").at("missing").get<int>(), 1);
   EXPECT_GE(report.at("summary").at("extra").get<int>(), 1);
   EXPECT_EQ(artifacts["deviation.png"].substr(1, 3), "PNG");
+  // classes.ply is a dataset too (the dashboard opens it with its class palette).
+  v1::ListDatasetsRequest list;
+  v1::ListDatasetsResponse datasets;
+  auto context = CallContext();
+  ASSERT_TRUE(server_.datasets->ListDatasets(context.get(), list, &datasets).ok());
+  bool classes = false;
+  for (const auto& d : datasets.datasets()) classes = classes || d.name().find("bim_update classes") != std::string::npos;
+  EXPECT_TRUE(classes);
   // The updated IFC: our reader opens it, every design GUID is in it.
   auto file = bim::Step21File::Parse(artifacts["floor_updated.ifc"], "floor_updated.ifc");
   ASSERT_TRUE(file.ok()) << file.error().ToString();
