@@ -530,7 +530,7 @@ TEST_F(PreprocessHandlerTest, AnEmptyCloudFailsAsInvalidData) {
 TEST_F(PreprocessHandlerTest, RunsThroughTheSchedulerToSuccess) {
   jobs::HandlerRegistry registry;
   ASSERT_TRUE(RegisterBuiltinHandlers(registry).ok());
-  EXPECT_EQ(registry.Types(), (std::vector<std::string>{"fit_pipes", "measure", "preprocess", "reconstruct", "segment"}));
+  EXPECT_EQ(registry.Types(), (std::vector<std::string>{"bim_update", "fit_pipes", "measure", "preprocess", "reconstruct", "segment"}));
   EXPECT_EQ(RegisterBuiltinHandlers(registry).error().code, ErrorCode::kAlreadyExists);
   jobs::SchedulerOptions options;
   options.concurrent_jobs = 1;
