@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include "tests/server/rest_job.h"  // after the Eigen headers, as httplib.h
+
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.h"
@@ -133,19 +135,8 @@ class FitPipesEndToEnd : public ::testing::Test {
   }
 
   json ViaRest(const std::string& dataset) {
-    httplib::Client http("127.0.0.1", server_.http_port());
-    http.set_read_timeout(120, 0);
     const json submit = {{"type", "JOB_TYPE_FIT_PIPES"}, {"inputs", {{{"datasetId", dataset}}}}, {"seeds", seeds_}};
-    auto submitted = http.Post("/v1/jobs", submit.dump(), "application/json");
-    EXPECT_TRUE(submitted && submitted->status == 200) << (submitted ? submitted->body : "no answer");
-    if (!submitted || submitted->status != 200) return {};
-    const std::string id = json::parse(submitted->body).at("id");
-    auto watched = http.Get("/v1/jobs/" + id + ":watch");
-    EXPECT_TRUE(watched && watched->status == 200);
-    EXPECT_NE(watched->body.find("JOB_STATE_SUCCEEDED"), std::string::npos) << watched->body;
-    auto report = http.Get("/v1/jobs/" + id + "/artifacts/report.json");
-    EXPECT_TRUE(report && report->status == 200);
-    return report ? json::parse(report->body) : json{};
+    return SubmitOverRestAndGetReport(server_.http_port(), submit);
   }
 
   json ViaCli() {
