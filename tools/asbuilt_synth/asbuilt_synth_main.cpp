@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "tools/asbuilt_synth/mep_ceiling_command.h"
+#include "tools/asbuilt_synth/command_exit.h"
 #include "tools/asbuilt_synth/synth_command.h"
 #include "tools/asbuilt_synth/uav_images_command.h"
 
@@ -47,10 +48,5 @@ int main(int argc, char** argv) {
   app.add_option("--threads", a.threads, "0 = all cores")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  const asbuilt::Status status = asbuilt::tools::RunSynth(a);
-  if (!status.ok()) {
-    spdlog::error("{}", status.error().ToString());
-    return status.error().code == asbuilt::ErrorCode::kInvalidArgument ? 2 : 1;
-  }
-  return 0;
+  return asbuilt::tools::CommandExitCode(asbuilt::tools::RunSynth(a));
 }

@@ -1,4 +1,5 @@
 #include "tools/asbuilt_synth/mep_ceiling_command.h"
+#include "tools/asbuilt_synth/command_exit.h"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -113,12 +114,7 @@ int MepCeilingMain(int argc, char** argv) {
   app.add_option("--depth", a.depth_m, "floor extent along y, m")->capture_default_str();
   app.add_option("--noise-mm", a.noise_mm, "range noise sigma")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  const Status status = Run(a);
-  if (!status.ok()) {
-    spdlog::error("{}", status.error().ToString());
-    return status.error().code == ErrorCode::kInvalidArgument ? 2 : 1;
-  }
-  return 0;
+  return CommandExitCode(Run(a));
 }
 
 }  // namespace asbuilt::tools

@@ -1,4 +1,5 @@
 #include "tools/asbuilt_synth/uav_images_command.h"
+#include "tools/asbuilt_synth/command_exit.h"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -161,12 +162,7 @@ int UavImagesMain(int argc, char** argv) {
   app.add_option("--quality", a.quality, "JPEG quality")->capture_default_str();
   app.add_option("--threads", a.threads, "0 = all cores")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  const Status status = Run(a);
-  if (!status.ok()) {
-    spdlog::error("{}", status.error().ToString());
-    return status.error().code == ErrorCode::kInvalidArgument ? 2 : 1;
-  }
-  return 0;
+  return CommandExitCode(Run(a));
 }
 
 }  // namespace asbuilt::tools
