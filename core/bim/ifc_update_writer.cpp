@@ -130,27 +130,25 @@ class UpdateWriter {
 
   std::string Len(double metres) const { return FormatStepReal(metres / unit_); }
 
-  int64_t Point(const Eigen::Vector3d& m) {
+  // "(x,y,z)" in STEP reals.
+  static std::string Triple(double x, double y, double z) {
     std::string a = "(";
-    a += Len(m.x());
+    a += FormatStepReal(x);
     a += ",";
-    a += Len(m.y());
+    a += FormatStepReal(y);
     a += ",";
-    a += Len(m.z());
+    a += FormatStepReal(z);
     a += ")";
-    return edits_.Append("IFCCARTESIANPOINT", a);
+    return a;
+  }
+
+  int64_t Point(const Eigen::Vector3d& m) {
+    return edits_.Append("IFCCARTESIANPOINT", Triple(m.x() / unit_, m.y() / unit_, m.z() / unit_));
   }
 
   int64_t Direction(const Eigen::Vector3d& d) {
     const Eigen::Vector3d n = d.normalized();
-    std::string a = "(";
-    a += FormatStepReal(n.x());
-    a += ",";
-    a += FormatStepReal(n.y());
-    a += ",";
-    a += FormatStepReal(n.z());
-    a += ")";
-    return edits_.Append("IFCDIRECTION", a);
+    return edits_.Append("IFCDIRECTION", Triple(n.x(), n.y(), n.z()));
   }
 
   // IfcAxis2Placement3D of a rigid local frame (axes written when not identity).
