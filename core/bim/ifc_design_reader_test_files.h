@@ -33,10 +33,9 @@ class IfcTestFile {
     const int site = Add("IFCSITE(" + Guid() + "," + R(owner) + ",'Site',$,$," + R(site_place) + ",$,$,.ELEMENT.,$,$,$,$,$)");
     const int building_place = Add("IFCLOCALPLACEMENT(" + R(site_place) + "," + R(origin) + ")");
     const int building = Add("IFCBUILDING(" + Guid() + "," + R(owner) + ",'B',$,$," + R(building_place) + ",$,$,.ELEMENT.,$,$,$)");
-    storey_placement = Add("IFCLOCALPLACEMENT(" + R(building_place) + ",IFCAXIS2PLACEMENT3D_PLACEHOLDER)");
     const int storey_axes = Add("IFCAXIS2PLACEMENT3D(" + R(Add("IFCCARTESIANPOINT" + storey_point)) + "," +
                                 R(Add("IFCDIRECTION((0.,0.,1.))")) + "," + R(Add("IFCDIRECTION(" + storey_x + ")")) + ")");
-    lines_[static_cast<size_t>(storey_placement - 1)] = "IFCLOCALPLACEMENT(" + R(building_place) + "," + R(storey_axes) + ")";
+    storey_placement = Add("IFCLOCALPLACEMENT(" + R(building_place) + "," + R(storey_axes) + ")");
     storey = Add("IFCBUILDINGSTOREY(" + Guid() + "," + R(owner) + ",'Storey',$,$," + R(storey_placement) + ",$,$,.ELEMENT.,0.)");
     Add("IFCRELAGGREGATES(" + Guid() + "," + R(owner) + ",$,$," + R(project) + ",(" + R(site) + "))");
     Add("IFCRELAGGREGATES(" + Guid() + "," + R(owner) + ",$,$," + R(site) + ",(" + R(building) + "))");
